@@ -1,0 +1,52 @@
+#pragma once
+// The plugin ABI. A plugin is a shared library exporting one C symbol,
+// `yolotag_plugin_descriptor`, that returns a pointer to a static PluginDescriptor.
+// The runtime reads `abi_version` (always the first field, at every ABI version) before it
+// touches anything else, and refuses a library built against another ABI.
+//
+// Usage, in one .cpp of the plugin:
+//   YOLOTAG_PLUGIN(MySink, "my_sink", yolotag::PluginKind::kSink, "1.0.0", "what it does",
+//                  yolotag::kNeedsNothing)
+// where MySink has a default constructor and `static yolotag::ParamSchema schema();`.
+
+#include <cstdint>
+
+#include "yolotag/params.hpp"
+#include "yolotag/stage.hpp"
+
+namespace yolotag {
+
+// Bump on any change to the descriptor, the stage interfaces or the data types they pass.
+constexpr std::uint32_t kAbiVersion = 1;
+
+// What a stage needs from the pipeline's static world; checked during validation.
+enum PluginNeeds : std::uint32_t { kNeedsNothing = 0, kNeedsCamera = 1u << 0, kNeedsMap = 1u << 1 };
+
+struct PluginDescriptor {
+  std::uint32_t abi_version;  // == kAbiVersion of the SDK the plugin was built with
+  const char* name;           // [a-z][a-z0-9_]*, unique among plugins of all kinds
+  std::uint32_t kind;         // a PluginKind value
+  const char* version;        // the plugin's own version, free text ("1.2.0")
+  const char* description;    // one line
+  std::uint32_t needs;        // PluginNeeds bits
+  ParamSchema (*schema)();    // the parameters, declared once
+  Stage* (*create)();         // a new, unconfigured stage; the runtime owns it
+};
+
+}  // namespace yolotag
+
+extern "C" {
+using yolotag_plugin_descriptor_fn = const yolotag::PluginDescriptor* (*)();
+}
+
+#define YOLOTAG_PLUGIN_ENTRY_SYMBOL "yolotag_plugin_descriptor"
+
+#define YOLOTAG_PLUGIN(CLASS, NAME, KIND, VERSION, DESCRIPTION, NEEDS)                        \
+  extern "C" __attribute__((visibility("default"))) const ::yolotag::PluginDescriptor*      \
+  yolotag_plugin_descriptor() {                                                              \
+    static const ::yolotag::PluginDescriptor descriptor{                                     \
+        ::yolotag::kAbiVersion, NAME, static_cast<std::uint32_t>(KIND), VERSION, DESCRIPTION, \
+        static_cast<std::uint32_t>(NEEDS), &CLASS::schema,                                  \
+        []() -> ::yolotag::Stage* { return new CLASS(); }};                                   \
+    return &descriptor;                                                                      \
+  }

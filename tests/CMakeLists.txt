@@ -1,0 +1,10 @@
+# Framework tests live here; each subfolder with a CMakeLists.txt (tests/<area>/) is added too.
+add_subdirectory(framework)
+file(GLOB area_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT area_lists)
+foreach(list_file ${area_lists})
+  get_filename_component(dir ${list_file} DIRECTORY)
+  if(NOT dir STREQUAL "framework")
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -87,9 +87,11 @@ class DuplicatePluginError : public PluginLoadError {
  public:
   DuplicatePluginError(std::string path, std::string other_path, std::string name);
   const std::string& other_path() const { return other_path_; }
+  const std::string& name() const { return name_; }
 
  private:
   std::string other_path_;
+  std::string name_;
 };
 
 // A pipeline asks for a plugin nobody provides; the message lists what is available.

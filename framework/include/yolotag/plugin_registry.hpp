@@ -54,6 +54,7 @@ class PluginRegistry {
   std::vector<Entry> entries_;   // winners, one per name
   std::vector<Entry> shadowed_;  // same name, later directory
   std::vector<PluginLoadFailure> failures_;
+  std::vector<std::pair<std::string, std::string>> ambiguous_;  // name, error message
   std::vector<std::filesystem::path> dirs_;
 };
 

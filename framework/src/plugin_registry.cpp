@@ -1,0 +1,153 @@
+#include "yolotag/plugin_registry.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+namespace yolotag {
+
+namespace fs = std::filesystem;
+
+namespace {
+// The folder of libyolotag.so itself: plugins live in <its dir>/yolotag/plugins, in the build
+// tree and in an install alike.
+fs::path runtime_library_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&runtime_library_dir), &info) == 0 || info.dli_fname == nullptr)
+    return {};
+  std::error_code ec;
+  fs::path p = fs::canonical(info.dli_fname, ec);
+  return ec ? fs::path() : p.parent_path();
+}
+
+std::string type_name(const PluginLoadError& e) {
+  if (dynamic_cast<const MissingEntryPointError*>(&e)) return "MissingEntryPointError";
+  if (dynamic_cast<const AbiMismatchError*>(&e)) return "AbiMismatchError";
+  if (dynamic_cast<const UnknownKindError*>(&e)) return "UnknownKindError";
+  if (dynamic_cast<const DuplicatePluginError*>(&e)) return "DuplicatePluginError";
+  if (dynamic_cast<const InvalidDescriptorError*>(&e)) return "InvalidDescriptorError";
+  if (dynamic_cast<const LibraryOpenError*>(&e)) return "LibraryOpenError";
+  return "PluginLoadError";
+}
+}  // namespace
+
+std::vector<fs::path> PluginRegistry::search_path(const std::vector<fs::path>& extra_dirs) {
+  std::vector<fs::path> dirs(extra_dirs.begin(), extra_dirs.end());
+  if (const char* env = std::getenv("YOLOTAG_PLUGIN_PATH")) {
+    std::stringstream in(env);
+    std::string item;
+    while (std::getline(in, item, ':'))
+      if (!item.empty()) dirs.emplace_back(item);
+  }
+  const fs::path here = runtime_library_dir();
+  if (!here.empty()) dirs.push_back(here / "yolotag" / "plugins");
+  dirs.emplace_back(YOLOTAG_INSTALL_PLUGIN_DIR);
+  // Drop repeats (the build tree can be the install prefix), keeping the first.
+  std::vector<fs::path> unique;
+  for (const auto& d : dirs) {
+    std::error_code ec;
+    fs::path key = fs::weakly_canonical(d, ec);
+    if (ec) key = d;
+    if (std::find(unique.begin(), unique.end(), key) == unique.end()) unique.push_back(key);
+  }
+  return unique;
+}
+
+void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
+  int priority = 0;
+  for (const auto& dir : dirs) {
+    dirs_.push_back(dir);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      ++priority;
+      continue;
+    }
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.path().extension() == ".so") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());  // deterministic: name order
+    for (const auto& file : files) {
+      try {
+        add(PluginLibrary::open(file), priority);
+      } catch (const DuplicatePluginError& e) {
+        failures_.push_back({file, e.what(), type_name(e)});
+        ambiguous_.emplace_back(e.name(), e.what());
+      } catch (const PluginLoadError& e) {
+        failures_.push_back({file, e.what(), type_name(e)});
+      }
+    }
+    ++priority;
+  }
+}
+
+void PluginRegistry::add(std::shared_ptr<const PluginLibrary> library, int priority) {
+  for (auto& entry : entries_) {
+    if (entry.library->name() != library->name()) continue;
+    if (entry.priority == priority)
+      throw DuplicatePluginError(library->path().string(), entry.library->path().string(), library->name());
+    if (priority < entry.priority) {
+      shadowed_.push_back(entry);
+      entry = Entry{std::move(library), priority};
+    } else {
+      shadowed_.push_back(Entry{std::move(library), priority});
+    }
+    return;
+  }
+  entries_.push_back(Entry{std::move(library), priority});
+}
+
+std::shared_ptr<const PluginLibrary> PluginRegistry::find(const std::string& name) const {
+  for (const auto& e : entries_)
+    if (e.library->name() == name) return e.library;
+  return nullptr;
+}
+
+std::vector<std::string> PluginRegistry::names(PluginKind kind) const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_)
+    if (e.library->kind() == kind) out.push_back(e.library->name());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::shared_ptr<const PluginLibrary> PluginRegistry::get(PluginKind kind, const std::string& name) const {
+  // A duplicate in one directory makes the name ambiguous: refuse it rather than pick one.
+  for (const auto& [ambiguous_name, message] : ambiguous_)
+    if (ambiguous_name == name) throw UnknownPluginError("plugin '" + name + "' is ambiguous: " + message);
+  auto lib = find(name);
+  if (lib && lib->kind() == kind) return lib;
+  std::ostringstream msg;
+  if (lib) {
+    msg << "plugin '" << name << "' is a " << to_string(lib->kind()) << ", not a " << to_string(kind);
+  } else {
+    msg << "unknown " << to_string(kind) << " plugin '" << name << "'";
+  }
+  const auto available = names(kind);
+  msg << "; available " << to_string(kind) << "s: ";
+  if (available.empty()) msg << "none";
+  for (std::size_t i = 0; i < available.size(); ++i) msg << (i ? ", " : "") << available[i];
+  msg << " (searched:";
+  for (const auto& d : dirs_) msg << ' ' << d.string();
+  msg << ")";
+  for (const auto& f : failures_) msg << "; could not load " << f.error;
+  throw UnknownPluginError(msg.str());
+}
+
+std::vector<std::shared_ptr<const PluginLibrary>> PluginRegistry::plugins() const {
+  std::vector<std::shared_ptr<const PluginLibrary>> out;
+  for (const auto& e : entries_) out.push_back(e.library);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return std::make_pair(int(a->kind()), a->name()) < std::make_pair(int(b->kind()), b->name());
+  });
+  return out;
+}
+
+std::vector<std::shared_ptr<const PluginLibrary>> PluginRegistry::shadowed() const {
+  std::vector<std::shared_ptr<const PluginLibrary>> out;
+  for (const auto& e : shadowed_) out.push_back(e.library);
+  return out;
+}
+
+}  // namespace yolotag

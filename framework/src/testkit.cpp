@@ -1,0 +1,79 @@
+#include "yolotag/testkit.hpp"
+
+namespace yolotag::testkit {
+
+PluginRegistry PluginHarness::make_registry(const std::vector<std::filesystem::path>& plugin_path) {
+  PluginRegistry registry;
+  registry.scan(PluginRegistry::search_path(plugin_path));
+  return registry;
+}
+
+PluginHarness::PluginHarness(const std::string& stage_yaml, PluginKind kind, HarnessOptions options)
+    : registry_(make_registry(options.plugin_path)) {
+  config_ = load_stage_text(stage_yaml, kind, options.base_dir, registry_);
+  if ((config_.library->needs() & kNeedsCamera) && !options.camera)
+    throw ConfigError(to_string(kind), "plugin '" + config_.plugin + "' needs a camera: set HarnessOptions::camera");
+  if ((config_.library->needs() & kNeedsMap) && !options.map)
+    throw ConfigError(to_string(kind), "plugin '" + config_.plugin + "' needs a map: set HarnessOptions::map");
+  stage_ = config_.library->create();
+  StageContext ctx;
+  ctx.stage = to_string(kind);
+  ctx.camera = options.camera;
+  ctx.map = options.map;
+  ctx.body_from_camera = options.body_from_camera;
+  ctx.pipeline_dir = options.base_dir;
+  stage_->configure(config_.params, ctx);
+}
+
+PluginHarness::~PluginHarness() {
+  if (!closed_ && stage_) {
+    try {
+      stage_->close();
+    } catch (...) {
+    }
+  }
+}
+
+template <class T>
+T& PluginHarness::as() {
+  T* typed = dynamic_cast<T*>(stage_.get());
+  if (typed == nullptr)
+    throw Error("plugin '" + config_.plugin + "' is a " + to_string(config_.library->kind()) +
+                "; this harness call needs another kind");
+  return *typed;
+}
+
+std::vector<Frame> PluginHarness::pull(std::size_t max_frames) {
+  std::vector<Frame> frames;
+  while (frames.size() < max_frames) {
+    auto f = as<Source>().next();
+    if (!f) break;
+    frames.push_back(std::move(*f));
+  }
+  return frames;
+}
+
+std::vector<Detection> PluginHarness::detect(const Frame& frame) { return as<Detector>().detect(frame); }
+
+PoseEstimate PluginHarness::solve(const Frame& frame, const std::vector<Detection>& detections) {
+  return as<Solver>().solve(frame, detections);
+}
+
+std::vector<PoseEstimate> PluginHarness::filter_all(const std::vector<PoseEstimate>& raw) {
+  std::vector<PoseEstimate> out;
+  Filter& f = as<Filter>();
+  for (const auto& p : raw)
+    for (auto& o : f.push(p)) out.push_back(std::move(o));
+  for (auto& o : f.flush()) out.push_back(std::move(o));
+  return out;
+}
+
+void PluginHarness::write(const FrameResult& result) { as<Sink>().write(result); }
+
+void PluginHarness::close() {
+  if (closed_) return;
+  closed_ = true;
+  stage_->close();
+}
+
+}  // namespace yolotag::testkit

@@ -1,0 +1,1 @@
+yolotag_add_plugin(none filter SOURCES none_filter.cpp)

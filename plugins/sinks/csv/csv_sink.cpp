@@ -1,0 +1,95 @@
+// The `csv` sink: poses (with ground truth when the frames carry it) and, optionally,
+// detections and ground-truth marker corners, one row per frame / per marker.
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "csv_rows.hpp"
+#include "yolotag/errors.hpp"
+#include "yolotag/plugin.hpp"
+#include "yolotag/sink.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace yolotag;
+
+// An output file that reports where it failed.
+class OutputFile {
+ public:
+  void open(const std::string& key, const fs::path& path) {
+    path_ = path;
+    std::error_code ec;
+    if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+    out_.open(path, std::ios::out | std::ios::trunc | std::ios::binary);
+    if (!out_) throw ConfigError(key, "cannot create " + path.string());
+  }
+  bool is_open() const { return out_.is_open(); }
+  void write(const std::string& text) {
+    out_ << text;
+    if (!out_) throw StageError("", "write to " + path_.string() + " failed (disk full?)");
+  }
+  void close() {
+    if (!out_.is_open()) return;
+    out_.flush();
+    out_.close();
+    if (out_.fail()) throw StageError("", "closing " + path_.string() + " failed");
+  }
+
+ private:
+  fs::path path_;
+  std::ofstream out_;
+};
+
+class CsvSink final : public Sink {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_path("path").describe("pose CSV to write (parent folders are created)");
+    s.add("detections_path", ParamType::kPath).optional().describe(
+        "detections CSV: frame,t,id,confidence,x0,y0,...,x3,y3 (corners TL, TR, BR, BL)");
+    s.add("gt_markers_path", ParamType::kPath).optional().describe(
+        "ground-truth marker corners of frames that carry them (sim), same columns as detections");
+    return s;
+  }
+
+  void configure(const Params& params, const StageContext&) override {
+    poses_.open("path", params.get_path("path"));
+    if (params.has("detections_path")) {
+      detections_.open("detections_path", params.get_path("detections_path"));
+      detections_.write(csv::detection_header());
+    }
+    if (params.has("gt_markers_path")) {
+      gt_markers_.open("gt_markers_path", params.get_path("gt_markers_path"));
+      gt_markers_.write(csv::detection_header());
+    }
+  }
+
+  void write(const FrameResult& r) override {
+    // The header is fixed by the first frame: ground-truth columns exist when it carries
+    // ground truth.
+    if (!with_gt_) {
+      with_gt_ = r.frame.gt_world_from_body.has_value();
+      poses_.write(csv::pose_header(*with_gt_));
+    }
+    poses_.write(csv::pose_row(r, *with_gt_));
+    if (detections_.is_open()) detections_.write(csv::detection_rows(r, r.detections));
+    if (gt_markers_.is_open()) gt_markers_.write(csv::detection_rows(r, r.frame.gt_markers));
+  }
+
+  void close() override {
+    if (!with_gt_ && poses_.is_open()) poses_.write(csv::pose_header(false));  // empty run
+    poses_.close();
+    detections_.close();
+    gt_markers_.close();
+  }
+
+ private:
+  OutputFile poses_, detections_, gt_markers_;
+  std::optional<bool> with_gt_;
+};
+
+}  // namespace
+
+YOLOTAG_PLUGIN(CsvSink, "csv", yolotag::PluginKind::kSink, "1.0.0",
+               "Writes poses, ground truth and detections as CSV", yolotag::kNeedsNothing)

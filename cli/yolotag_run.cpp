@@ -79,11 +79,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets, plugin_dirs;
   bool validate = false, quiet = false, list = false;
   app.add_option("pipeline", pipeline_file, "pipeline YAML file");
-  app.add_option("--set", sets, "override a value: key.path=value (e.g. sinks.0.path=out.csv)")->take_all();
+  app.add_option("--set", sets, "override a value: key.path=value (e.g. sinks.0.path=out.csv)")->expected(1)->allow_extra_args(false)->take_all();
   app.add_flag("--validate", validate, "print the resolved pipeline (defaults filled) and exit");
   app.add_option("--stats-json", stats_json, "write run statistics to this JSON file");
   app.add_flag("--quiet,-q", quiet, "no progress line");
-  app.add_option("--plugin-path", plugin_dirs, "extra plugin directory (searched first; repeatable)");
+  app.add_option("--plugin-path", plugin_dirs, "extra plugin directory (searched first; repeatable)")->expected(1)->allow_extra_args(false)->take_all();
   app.add_flag("--list-plugins", list, "list the plugins found and exit");
   app.add_option("--describe", describe_name, "print a plugin's parameters and exit");
   try {

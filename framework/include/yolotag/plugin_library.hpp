@@ -13,10 +13,13 @@ namespace yolotag {
 
 class PluginLibrary;
 
-// Deletes a stage, then releases its library.
+// Deletes a stage, then releases its library (the last stage of a library unloads it).
 struct StageDeleter {
   std::shared_ptr<const PluginLibrary> library;
-  void operator()(Stage* stage) const { delete stage; }
+  void operator()(Stage* stage) {
+    delete stage;
+    library.reset();
+  }
 };
 template <class T>
 using StagePtr = std::unique_ptr<T, StageDeleter>;

@@ -1,0 +1,2 @@
+# expect: sinks: missing required key 'sinks' (a list; available sinks:
+source: {plugin: test_source}

@@ -1,0 +1,106 @@
+// yolotag-run as users run it: exit codes, --validate, --describe, --list-plugins,
+// --stats-json, and SIGINT in the middle of a run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <thread>
+
+#include "test_util.hpp"
+
+using namespace yolotag;
+namespace fs = std::filesystem;
+
+extern char** environ;
+
+namespace {
+std::string run_cmd(const std::string& args) {
+  return test::yolotag_run() + " --plugin-path " + TEST_PLUGIN_DIR + " " + args;
+}
+}  // namespace
+
+TEST(Cli, BadPipelineExitsTwoAndPrintsEveryProblem) {
+  const auto r = test::run_command(run_cmd(std::string(BAD_PIPELINE_DIR) + "/many_errors.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("4 problems"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("many_errors.yaml:9:13: detector.decimate"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("many_errors.yaml:13:5: sinks.0.pat"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MissingPipelineFileIsAConfigurationError) {
+  const auto r = test::run_command(run_cmd("/nonexistent/pipeline.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/pipeline.yaml: cannot open file"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ValidatePrintsTheResolvedPipelineAndRunsNothing) {
+  const fs::path dir = test::fresh_dir("cli_validate");
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source}\nsinks: [{plugin: csv, path: out.csv}]\n");
+  const auto r = test::run_command(run_cmd((dir / "p.yaml").string() + " --validate --set source.count=3"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("count: 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fps: 30"), std::string::npos) << "defaults filled in: " << r.output;
+  EXPECT_NE(r.output.find((dir / "out.csv").string()), std::string::npos) << "paths resolved: " << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out.csv")) << "--validate must not run the pipeline";
+}
+
+TEST(Cli, DescribeAndListPlugins) {
+  auto r = test::run_command(run_cmd("--describe csv"));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("detections_path: path, optional"), std::string::npos) << r.output;
+  r = test::run_command(run_cmd("--describe test_detector"));
+  EXPECT_NE(r.output.find("decimate: int in [1, 8], default 2"), std::string::npos) << r.output;
+  r = test::run_command(run_cmd("--list-plugins"));
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"camera", "csv", "none", "test_source"})
+    EXPECT_NE(r.output.find(name), std::string::npos) << name << " missing from\n" << r.output;
+  r = test::run_command(run_cmd("--describe nosuchplugin"));
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Cli, RuntimeErrorExitsOneAndKeepsRows) {
+  const fs::path dir = test::fresh_dir("cli_runtime_error");
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 100, fail_at: 40}\nsinks: [{plugin: csv, path: out.csv}]\n");
+  const auto r = test::run_command(run_cmd((dir / "p.yaml").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("simulated damage at frame 40"), std::string::npos) << r.output;
+  EXPECT_EQ(test::lines_of(test::read_file(dir / "out.csv")).size(), 41u);
+}
+
+TEST(Cli, SigintMidRunLeavesEveryCsvRowWhole) {
+  const fs::path dir = test::fresh_dir("cli_sigint");
+  test::write_file(dir / "p.yaml",
+                   "source: {plugin: test_source, count: 1000000, sleep_ms: 0.05}\n"
+                   "detector: {plugin: test_detector}\n"
+                   "sinks: [{plugin: csv, path: out.csv, detections_path: det.csv}]\n");
+  const std::string exe = test::yolotag_run(), plugin_dir = TEST_PLUGIN_DIR, pipeline = (dir / "p.yaml").string(),
+                    stats = (dir / "stats.json").string();
+  std::vector<std::string> args{exe, "--plugin-path", plugin_dir, pipeline, "--quiet", "--stats-json", stats};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of ending cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string json = test::read_file(stats);
+  EXPECT_NE(json.find("\"interrupted\": true"), std::string::npos) << json;
+  const std::string frames_field = "\"frames\": ";
+  const std::size_t frames = std::stoul(json.substr(json.find(frames_field) + frames_field.size()));
+  EXPECT_GT(frames, 100u);
+  const std::string csv = test::read_file(dir / "out.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  const auto rows = test::lines_of(csv);
+  EXPECT_EQ(rows.size(), frames + 1);
+  for (const auto& row : rows) ASSERT_EQ(test::field_count(row), 17u) << row;
+  const auto det_rows = test::lines_of(test::read_file(dir / "det.csv"));
+  EXPECT_EQ(det_rows.size(), frames + 1) << "one detection per frame";
+  for (const auto& row : det_rows) ASSERT_EQ(test::field_count(row), 12u) << row;
+}

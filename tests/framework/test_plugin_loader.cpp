@@ -1,0 +1,155 @@
+// Every way a plugin library can fail to load, and the lifetime rule (an object never outlives
+// its library).
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+#include "yolotag/plugin_library.hpp"
+#include "yolotag/plugin_registry.hpp"
+#include "yolotag/detector.hpp"
+#include "yolotag/sink.hpp"
+
+using namespace yolotag;
+namespace fs = std::filesystem;
+
+namespace {
+std::string fixture(const std::string& dir, const std::string& file) {
+  return std::string(FIXTURE_DIR) + "/" + dir + "/" + file;
+}
+template <class E>
+std::string expect_load_error(const std::string& file) {
+  try {
+    PluginLibrary::open(file);
+  } catch (const E& e) {
+    EXPECT_EQ(e.path(), file);
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << "message must name the file";
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong error type: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "no error for " << file;
+  return "";
+}
+}  // namespace
+
+TEST(PluginLoader, MissingEntryPoint) {
+  const auto m = expect_load_error<MissingEntryPointError>(fixture("missing_entry", "missing_entry.so"));
+  EXPECT_NE(m.find("yolotag_plugin_descriptor"), std::string::npos) << m;
+}
+
+TEST(PluginLoader, AbiMismatchNamesBothVersions) {
+  const std::string file = fixture("abi_mismatch", "abi_mismatch.so");
+  try {
+    PluginLibrary::open(file);
+    FAIL() << "no error";
+  } catch (const AbiMismatchError& e) {
+    EXPECT_EQ(e.found(), 999u);
+    EXPECT_EQ(e.expected(), kAbiVersion);
+    EXPECT_NE(std::string(e.what()).find("999"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos);
+  }
+}
+
+TEST(PluginLoader, UnknownKind) {
+  const auto m = expect_load_error<UnknownKindError>(fixture("unknown_kind", "unknown_kind.so"));
+  EXPECT_NE(m.find("kind 42"), std::string::npos) << m;
+}
+
+TEST(PluginLoader, BadNameIsAnInvalidDescriptor) {
+  const auto m = expect_load_error<InvalidDescriptorError>(fixture("bad_name", "bad_name.so"));
+  EXPECT_NE(m.find("Bad Name!"), std::string::npos) << m;
+}
+
+TEST(PluginLoader, NotASharedObject) {
+  const auto m = expect_load_error<LibraryOpenError>(fixture("not_elf", "not_a_library.so"));
+  EXPECT_NE(m.find("dlopen failed"), std::string::npos) << m;
+}
+
+TEST(PluginLoader, KindThatLiesAboutItsClassIsRefusedAtCreate) {
+  auto lib = PluginLibrary::open(fixture("wrong_class", "wrong_class.so"));
+  EXPECT_EQ(lib->kind(), PluginKind::kDetector);
+  EXPECT_THROW(lib->create_as<Detector>(), InvalidDescriptorError);
+}
+
+TEST(PluginLoader, DuplicateNameInOneDirectoryIsAnErrorNamingBothFiles) {
+  PluginRegistry r;
+  r.scan({std::string(FIXTURE_DIR) + "/duplicate"});
+  ASSERT_EQ(r.failures().size(), 1u);
+  EXPECT_EQ(r.failures()[0].type, "DuplicatePluginError");
+  EXPECT_NE(r.failures()[0].error.find("dup_a.so"), std::string::npos) << r.failures()[0].error;
+  EXPECT_NE(r.failures()[0].error.find("dup_b.so"), std::string::npos) << r.failures()[0].error;
+  // Asking for the ambiguous name is refused rather than answered with either library.
+  try {
+    r.get(PluginKind::kSink, "dup");
+    FAIL() << "no error";
+  } catch (const UnknownPluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("ambiguous"), std::string::npos) << e.what();
+  }
+  // add() itself throws the typed error.
+  PluginRegistry r2;
+  r2.add(PluginLibrary::open(std::string(FIXTURE_DIR) + "/duplicate/dup_a.so"), 0);
+  EXPECT_THROW(r2.add(PluginLibrary::open(std::string(FIXTURE_DIR) + "/duplicate/dup_b.so"), 0),
+               DuplicatePluginError);
+}
+
+TEST(PluginLoader, EarlierDirectoryShadowsALaterOne) {
+  PluginRegistry r;
+  r.add(PluginLibrary::open(std::string(FIXTURE_DIR) + "/duplicate/dup_b.so"), 1);
+  r.add(PluginLibrary::open(std::string(FIXTURE_DIR) + "/duplicate/dup_a.so"), 0);
+  EXPECT_EQ(r.find("dup")->path().filename(), "dup_a.so");
+  ASSERT_EQ(r.shadowed().size(), 1u);
+  EXPECT_EQ(r.shadowed()[0]->path().filename(), "dup_b.so");
+}
+
+TEST(PluginLoader, BrokenLibrariesDoNotHideGoodOnesAndAreNamedOnLookup) {
+  PluginRegistry r;
+  r.scan({std::string(FIXTURE_DIR) + "/missing_entry", TEST_PLUGIN_DIR});
+  EXPECT_NE(r.find("test_source"), nullptr);
+  try {
+    r.get(PluginKind::kSource, "camra");
+    FAIL() << "no error";
+  } catch (const UnknownPluginError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unknown source plugin 'camra'"), std::string::npos) << m;
+    EXPECT_NE(m.find("test_source"), std::string::npos) << "lists the available sources: " << m;
+    EXPECT_NE(m.find("missing_entry.so"), std::string::npos) << "names the library that failed: " << m;
+  }
+  try {
+    r.get(PluginKind::kSink, "test_source");
+    FAIL() << "no error";
+  } catch (const UnknownPluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a source, not a sink"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PluginLoader, AStageKeepsItsLibraryLoaded) {
+  // A private copy: other tests of this process keep the original loaded.
+  const fs::path dir = test::fresh_dir("lifetime");
+  std::filesystem::copy_file(std::string(TEST_PLUGIN_DIR) + "/test_null_sink.so", dir / "lifetime_copy.so");
+  const std::string file = (dir / "lifetime_copy.so").string();
+  StagePtr<Sink> sink;
+  {
+    auto lib = PluginLibrary::open(file);
+    sink = lib->create_as<Sink>();
+  }  // the last other reference to the library is gone
+  void* still = dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(still, nullptr) << "library unloaded while its object lives";
+  dlclose(still);
+  sink->configure(Params(), StageContext());
+  sink->write(FrameResult());  // runs code from the library
+  sink.reset();
+  EXPECT_EQ(dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD), nullptr) << "library still loaded after its last object";
+}
+
+TEST(PluginLoader, SearchPathOrder) {
+  setenv("YOLOTAG_PLUGIN_PATH", "/tmp/env_a:/tmp/env_b", 1);
+  const auto path = PluginRegistry::search_path({"/tmp/cli_dir"});
+  unsetenv("YOLOTAG_PLUGIN_PATH");
+  ASSERT_GE(path.size(), 4u);
+  EXPECT_EQ(path[0], "/tmp/cli_dir");
+  EXPECT_EQ(path[1], "/tmp/env_a");
+  EXPECT_EQ(path[2], "/tmp/env_b");
+  EXPECT_EQ(path[3].filename(), "plugins");  // beside libyolotag: the build tree here
+  EXPECT_NE(path[3].string().find("lib/yolotag/plugins"), std::string::npos);
+}

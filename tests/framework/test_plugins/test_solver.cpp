@@ -1,0 +1,35 @@
+// Test solver: a pose whose x is the frame's timestamp; needs the map so that validation of
+// kNeedsMap can be tested.
+#include "yolotag/plugin.hpp"
+#include "yolotag/solver.hpp"
+
+namespace {
+using namespace yolotag;
+
+class TestSolver final : public Solver {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_int("invalid_every", 0).at_least(0).describe("every n-th frame has no pose (0: never)");
+    return s;
+  }
+  void configure(const Params& p, const StageContext&) override { invalid_every_ = p.get_int("invalid_every"); }
+  PoseEstimate solve(const Frame& f, const std::vector<Detection>& d) override {
+    if (invalid_every_ > 0 && f.seq % std::uint64_t(invalid_every_) == 0)
+      return PoseEstimate::invalid(f.t, "test: no pose");
+    PoseEstimate p;
+    p.t = f.t;
+    p.valid = true;
+    p.world_from_body.translation() = Eigen::Vector3d(f.t, 2.0, 1.0);
+    for (const auto& x : d) p.marker_ids.push_back(x.id);
+    p.reprojection_error_px = 0.25;
+    return p;
+  }
+
+ private:
+  std::int64_t invalid_every_ = 0;
+};
+}  // namespace
+
+YOLOTAG_PLUGIN(TestSolver, "test_solver", yolotag::PluginKind::kSolver, "0.1.0",
+               "Poses from timestamps for runner tests", yolotag::kNeedsMap)

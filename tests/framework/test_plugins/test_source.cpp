@@ -1,0 +1,67 @@
+// Test source: `count` synthetic frames with an optional ground-truth pose, optionally live, slow
+// or failing at a given frame. Lets runner tests control timing and failures exactly.
+#include <chrono>
+#include <thread>
+
+#include "yolotag/errors.hpp"
+#include "yolotag/plugin.hpp"
+#include "yolotag/source.hpp"
+
+namespace {
+using namespace yolotag;
+
+class TestSource final : public Source {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_int("count", 10).at_least(0).describe("frames to produce");
+    s.add_double("fps", 30.0).range(0.001, 1e6).describe("timestamp rate");
+    s.add_int("width", 8).range(1, 4096).describe("image width");
+    s.add_int("height", 8).range(1, 4096).describe("image height");
+    s.add_bool("ground_truth", true).describe("attach a ground-truth pose");
+    s.add_bool("live", false).describe("report is_live()");
+    s.add_double("sleep_ms", 0.0).range(0, 10000).describe("sleep before each frame");
+    s.add_int("fail_at", -1).at_least(-1).describe("throw StageError at this frame (-1: never)");
+    s.add_enum("pattern", {"index", "zeros"}, "index").describe("image content");
+    return s;
+  }
+  void configure(const Params& p, const StageContext&) override {
+    count_ = p.get_int("count");
+    fps_ = p.get_double("fps");
+    w_ = int(p.get_int("width"));
+    h_ = int(p.get_int("height"));
+    gt_ = p.get_bool("ground_truth");
+    live_ = p.get_bool("live");
+    sleep_ms_ = p.get_double("sleep_ms");
+    fail_at_ = p.get_int("fail_at");
+    index_pattern_ = p.get_string("pattern") == "index";
+  }
+  std::optional<Frame> next() override {
+    if (i_ >= count_) return std::nullopt;
+    if (i_ == fail_at_) throw StageError("source", "test source: simulated damage at frame " + std::to_string(i_));
+    if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
+    Frame f;
+    f.seq = std::uint64_t(i_);
+    f.t = double(i_) / fps_;
+    f.image = cv::Mat(h_, w_, CV_8UC1, cv::Scalar(index_pattern_ ? int(i_ % 256) : 0));
+    if (gt_) {
+      Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+      p.translation() = Eigen::Vector3d(0.01 * double(i_), 1.0, 0.95);
+      f.gt_world_from_body = p;
+    }
+    ++i_;
+    return f;
+  }
+  bool is_live() const override { return live_; }
+  std::optional<std::size_t> frame_count() const override { return std::size_t(count_); }
+
+ private:
+  std::int64_t count_ = 0, i_ = 0, fail_at_ = -1;
+  double fps_ = 30, sleep_ms_ = 0;
+  int w_ = 8, h_ = 8;
+  bool gt_ = true, live_ = false, index_pattern_ = true;
+};
+}  // namespace
+
+YOLOTAG_PLUGIN(TestSource, "test_source", yolotag::PluginKind::kSource, "0.1.0",
+               "Synthetic frames for runner tests", yolotag::kNeedsNothing)

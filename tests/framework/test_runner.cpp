@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "test_util.hpp"
+#include "yolotag/runner.hpp"
+
+using namespace yolotag;
+namespace fs = std::filesystem;
+
+namespace {
+const PluginRegistry& registry() {
+  static const PluginRegistry r = test::registry_with_test_plugins();
+  return r;
+}
+PipelineConfig config(const std::string& yaml, const std::vector<Override>& overrides = {}) {
+  return load_pipeline_text(yaml, "test.yaml", test::config_dir(), overrides, registry());
+}
+const char* kChain =
+    "map: lab_wall_map.yaml\n"
+    "source: {plugin: test_source, count: 500}\n"
+    "detector: {plugin: test_detector}\n"
+    "solver: {plugin: test_solver, invalid_every: 7}\n"
+    "filter: {plugin: test_hold_filter}\n"
+    "sinks: [{plugin: csv, path: PLACEHOLDER, detections_path: PLACEHOLDER}]\n";
+
+void expect_whole_rows(const std::string& csv, std::size_t fields) {
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n') << "last row cut";
+  for (const auto& line : test::lines_of(csv)) EXPECT_EQ(test::field_count(line), fields) << line;
+}
+}  // namespace
+
+TEST(Runner, OfflineRunsAreByteIdenticalAndKeepFrameOrderThroughANonCausalFilter) {
+  const fs::path dir = test::fresh_dir("runner_determinism");
+  std::string outputs[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string csv = (dir / ("poses" + std::to_string(run) + ".csv")).string();
+    const std::string det = (dir / ("det" + std::to_string(run) + ".csv")).string();
+    RunStats stats = run_pipeline(config(kChain, {Override::parse("sinks.0.path=" + csv),
+                                                  Override::parse("sinks.0.detections_path=" + det)}),
+                                  RunOptions{});
+    EXPECT_EQ(stats.error, "");
+    EXPECT_EQ(stats.frames, 500u);
+    EXPECT_EQ(stats.valid_poses, 500u - 72u);  // every 7th of 0..499 has no pose
+    outputs[run] = test::read_file(csv) + test::read_file(det);
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  const auto rows = test::lines_of(test::read_file(dir / "poses0.csv"));
+  ASSERT_EQ(rows.size(), 501u);
+  EXPECT_EQ(rows[0], "frame,t,valid,x,y,z,yaw,qw,qx,qy,qz,markers,reproj_px,gt_x,gt_y,gt_z,gt_yaw");
+  EXPECT_EQ(rows[1].substr(0, 11), "0,0.000000,");  // frame 0 is an invalid one
+  EXPECT_EQ(rows[2], "1,0.033333,1,0.033333,3.000000,1.000000,0.000000,1.000000000,0.000000000,0.000000000,"
+                     "0.000000000,1,0.2500,0.010000,1.000000,0.950000,0.000000");
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i].substr(0, rows[i].find(',')), std::to_string(i - 1));
+  expect_whole_rows(test::read_file(dir / "poses0.csv"), 17);
+}
+
+TEST(Runner, AFailingSourceKeepsEverythingProducedBeforeIt) {
+  const fs::path dir = test::fresh_dir("runner_fail");
+  const std::string csv = (dir / "poses.csv").string();
+  RunStats stats = run_pipeline(config(kChain, {Override::parse("source.fail_at=50"), Override::parse("sinks.0.path=" + csv),
+                                                Override::parse("sinks.0.detections_path=" + (dir / "d.csv").string())}),
+                                RunOptions{});
+  EXPECT_NE(stats.error.find("simulated damage at frame 50"), std::string::npos) << stats.error;
+  EXPECT_EQ(stats.frames, 50u);
+  const std::string text = test::read_file(csv);
+  EXPECT_EQ(test::lines_of(text).size(), 51u);
+  expect_whole_rows(text, 17);
+}
+
+TEST(Runner, StopRequestEndsCleanlyWithWholeRows) {
+  const fs::path dir = test::fresh_dir("runner_stop");
+  const std::string csv = (dir / "poses.csv").string();
+  std::atomic<bool> stop{false};
+  RunOptions options;
+  options.stop = &stop;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stop = true;
+  });
+  RunStats stats = run_pipeline(
+      config("source: {plugin: test_source, count: 100000, sleep_ms: 0.5}\nsinks: [{plugin: csv, path: " + csv + "}]\n"),
+      options);
+  stopper.join();
+  EXPECT_TRUE(stats.interrupted);
+  EXPECT_EQ(stats.error, "");
+  EXPECT_GT(stats.frames, 10u);
+  EXPECT_LT(stats.frames, 100000u);
+  const std::string text = test::read_file(csv);
+  EXPECT_EQ(test::lines_of(text).size(), stats.frames + 1);
+  expect_whole_rows(text, 17);
+}
+
+TEST(Runner, LiveSourceKeepsTheNewestFrameAndCountsDrops) {
+  const fs::path dir = test::fresh_dir("runner_live");
+  const std::string csv = (dir / "poses.csv").string();
+  RunStats stats = run_pipeline(config("source: {plugin: test_source, count: 200, live: true, sleep_ms: 1}\n"
+                                       "detector: {plugin: test_detector, sleep_ms: 6}\n"
+                                       "sinks: [{plugin: csv, path: " + csv + "}]\n"),
+                                RunOptions{});
+  EXPECT_EQ(stats.error, "");
+  EXPECT_GT(stats.dropped, 50u) << "the detector is 6x slower than the source";
+  EXPECT_EQ(stats.frames + stats.dropped, 200u) << "every frame is either processed or counted as dropped";
+  // Frames that got through keep increasing indices: nothing is reordered.
+  const auto rows = test::lines_of(test::read_file(csv));
+  ASSERT_EQ(rows.size(), stats.frames + 1);
+  double last_t = -1;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double t = std::stod(rows[i].substr(rows[i].find(',') + 1));
+    EXPECT_GT(t, last_t);
+    last_t = t;
+  }
+}
+
+TEST(Runner, StatsNameEveryStageWithLatencies) {
+  const fs::path dir = test::fresh_dir("runner_stats");
+  RunStats stats = run_pipeline(config(kChain, {Override::parse("sinks.0.path=" + (dir / "p.csv").string()),
+                                                Override::parse("sinks.0.detections_path=" + (dir / "d.csv").string()),
+                                                Override::parse("detector.sleep_ms=1")}),
+                                RunOptions{});
+  ASSERT_EQ(stats.stages.size(), 5u);
+  EXPECT_EQ(stats.stages[0].stage, "source");
+  EXPECT_EQ(stats.stages[1].stage, "detector");
+  EXPECT_EQ(stats.stages[1].items, 500u);
+  EXPECT_GE(stats.stages[1].median_ms, 1.0);
+  EXPECT_GE(stats.stages[1].p95_ms, stats.stages[1].median_ms);
+  EXPECT_EQ(stats.stages[4].stage, "sinks.0");
+  EXPECT_GT(stats.fps, 0);
+  const std::string json = stats.to_json();
+  EXPECT_NE(json.find("\"frames\": 500"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"detector\": {\"plugin\": \"test_detector\""), std::string::npos) << json;
+}

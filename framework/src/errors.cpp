@@ -4,6 +4,18 @@
 
 namespace yolotag {
 
+Error::~Error() = default;
+ConfigError::~ConfigError() = default;
+PluginLoadError::~PluginLoadError() = default;
+LibraryOpenError::~LibraryOpenError() = default;
+MissingEntryPointError::~MissingEntryPointError() = default;
+AbiMismatchError::~AbiMismatchError() = default;
+UnknownKindError::~UnknownKindError() = default;
+InvalidDescriptorError::~InvalidDescriptorError() = default;
+DuplicatePluginError::~DuplicatePluginError() = default;
+UnknownPluginError::~UnknownPluginError() = default;
+StageError::~StageError() = default;
+
 std::string ConfigIssue::to_string() const {
   std::string out = location.empty() ? std::string() : location + ": ";
   if (!key_path.empty()) out += key_path + ": ";

@@ -22,7 +22,14 @@ PluginHarness::PluginHarness(const std::string& stage_yaml, PluginKind kind, Har
   ctx.map = options.map;
   ctx.body_from_camera = options.body_from_camera;
   ctx.pipeline_dir = options.base_dir;
-  stage_->configure(config_.params, ctx);
+  try {
+    stage_->configure(config_.params, ctx);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Re-thrown as our own type: the plugin's exception class dies with its library.
+    throw Error(std::string("plugin '") + config_.plugin + "' failed to configure: " + e.what());
+  }
 }
 
 PluginHarness::~PluginHarness() {

@@ -8,10 +8,13 @@
 
 namespace yolotag {
 
-// Base of every error the framework throws on purpose.
+// Base of every error the framework throws on purpose. Every error class has an out-of-line
+// destructor, so its vtable lives in libyolotag and not in the plugin that throws it: an error
+// thrown by a plugin must survive that plugin's library being unloaded during unwinding.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  ~Error() override;
 };
 
 // ---- configuration (exit code 2) ---------------------------------------------------------
@@ -27,6 +30,7 @@ struct ConfigIssue {
 // A configuration error carries every issue found, not only the first.
 class ConfigError : public Error {
  public:
+  ~ConfigError() override;
   explicit ConfigError(std::vector<ConfigIssue> issues);
   // Convenience for one issue raised by a plugin's configure() (location filled by the runtime
   // with the stage name).
@@ -42,6 +46,7 @@ class ConfigError : public Error {
 // A plugin library could not be used. `path` names the file, `reason` says why.
 class PluginLoadError : public Error {
  public:
+  ~PluginLoadError() override;
   PluginLoadError(std::string path, std::string reason);
   const std::string& path() const { return path_; }
   const std::string& reason() const { return reason_; }
@@ -54,16 +59,19 @@ class PluginLoadError : public Error {
 // dlopen() itself failed (missing dependency, not a shared object, ...).
 class LibraryOpenError : public PluginLoadError {
  public:
+  ~LibraryOpenError() override;
   using PluginLoadError::PluginLoadError;
 };
 // The library does not export `yolotag_plugin_descriptor`.
 class MissingEntryPointError : public PluginLoadError {
  public:
+  ~MissingEntryPointError() override;
   using PluginLoadError::PluginLoadError;
 };
 // The library was built against another plugin ABI.
 class AbiMismatchError : public PluginLoadError {
  public:
+  ~AbiMismatchError() override;
   AbiMismatchError(std::string path, unsigned found, unsigned expected);
   unsigned found() const { return found_; }
   unsigned expected() const { return expected_; }
@@ -75,16 +83,19 @@ class AbiMismatchError : public PluginLoadError {
 // The descriptor names a kind the runtime does not know.
 class UnknownKindError : public PluginLoadError {
  public:
+  ~UnknownKindError() override;
   using PluginLoadError::PluginLoadError;
 };
 // The descriptor is malformed (null fields, bad name, schema that throws).
 class InvalidDescriptorError : public PluginLoadError {
  public:
+  ~InvalidDescriptorError() override;
   using PluginLoadError::PluginLoadError;
 };
 // Two libraries in the same search directory declare the same plugin name.
 class DuplicatePluginError : public PluginLoadError {
  public:
+  ~DuplicatePluginError() override;
   DuplicatePluginError(std::string path, std::string other_path, std::string name);
   const std::string& other_path() const { return other_path_; }
   const std::string& name() const { return name_; }
@@ -97,6 +108,7 @@ class DuplicatePluginError : public PluginLoadError {
 // A pipeline asks for a plugin nobody provides; the message lists what is available.
 class UnknownPluginError : public Error {
  public:
+  ~UnknownPluginError() override;
   using Error::Error;
 };
 
@@ -105,6 +117,7 @@ class UnknownPluginError : public Error {
 // A stage failed while the pipeline ran (corrupt input, device gone, ...).
 class StageError : public Error {
  public:
+  ~StageError() override;
   StageError(std::string stage, std::string message);
   const std::string& stage() const { return stage_; }
 

@@ -71,8 +71,10 @@ TEST(Cli, RuntimeErrorExitsOneAndKeepsRows) {
 
 TEST(Cli, SigintMidRunLeavesEveryCsvRowWhole) {
   const fs::path dir = test::fresh_dir("cli_sigint");
+  const fs::path ready = dir / "ready";
   test::write_file(dir / "p.yaml",
-                   "source: {plugin: test_source, count: 1000000, sleep_ms: 0.05}\n"
+                   "source: {plugin: test_source, count: 1000000, sleep_ms: 0.05, ready_after: 200, ready_file: " +
+                       ready.string() + "}\n"
                    "detector: {plugin: test_detector}\n"
                    "sinks: [{plugin: csv, path: out.csv, detections_path: det.csv}]\n");
   const std::string exe = test::yolotag_run(), plugin_dir = TEST_PLUGIN_DIR, pipeline = (dir / "p.yaml").string(),
@@ -83,7 +85,8 @@ TEST(Cli, SigintMidRunLeavesEveryCsvRowWhole) {
   argv.push_back(nullptr);
   pid_t pid;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  for (int i = 0; i < 6000 && !fs::exists(ready); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(ready)) << "the run never got going";
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -93,7 +96,8 @@ TEST(Cli, SigintMidRunLeavesEveryCsvRowWhole) {
   EXPECT_NE(json.find("\"interrupted\": true"), std::string::npos) << json;
   const std::string frames_field = "\"frames\": ";
   const std::size_t frames = std::stoul(json.substr(json.find(frames_field) + frames_field.size()));
-  EXPECT_GT(frames, 100u);
+  EXPECT_GE(frames, 200u);
+  EXPECT_LT(frames, 1000000u) << "the run must stop at the signal, not at the end of input";
   const std::string csv = test::read_file(dir / "out.csv");
   ASSERT_FALSE(csv.empty());
   EXPECT_EQ(csv.back(), '\n');

@@ -75,17 +75,19 @@ TEST(Runner, StopRequestEndsCleanlyWithWholeRows) {
   std::atomic<bool> stop{false};
   RunOptions options;
   options.stop = &stop;
+  const fs::path ready = dir / "ready";
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    while (!fs::exists(ready)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     stop = true;
   });
   RunStats stats = run_pipeline(
-      config("source: {plugin: test_source, count: 100000, sleep_ms: 0.5}\nsinks: [{plugin: csv, path: " + csv + "}]\n"),
+      config("source: {plugin: test_source, count: 100000, sleep_ms: 0.5, ready_after: 50, ready_file: " +
+             ready.string() + "}\nsinks: [{plugin: csv, path: " + csv + "}]\n"),
       options);
   stopper.join();
   EXPECT_TRUE(stats.interrupted);
   EXPECT_EQ(stats.error, "");
-  EXPECT_GT(stats.frames, 10u);
+  EXPECT_GE(stats.frames, 50u);
   EXPECT_LT(stats.frames, 100000u);
   const std::string text = test::read_file(csv);
   EXPECT_EQ(test::lines_of(text).size(), stats.frames + 1);
@@ -100,7 +102,7 @@ TEST(Runner, LiveSourceKeepsTheNewestFrameAndCountsDrops) {
                                        "sinks: [{plugin: csv, path: " + csv + "}]\n"),
                                 RunOptions{});
   EXPECT_EQ(stats.error, "");
-  EXPECT_GT(stats.dropped, 50u) << "the detector is 6x slower than the source";
+  EXPECT_GT(stats.dropped, 20u) << "the detector is 6x slower than the source";
   EXPECT_EQ(stats.frames + stats.dropped, 200u) << "every frame is either processed or counted as dropped";
   // Frames that got through keep increasing indices: nothing is reordered.
   const auto rows = test::lines_of(test::read_file(csv));

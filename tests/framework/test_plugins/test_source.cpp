@@ -1,6 +1,7 @@
 // Test source: `count` synthetic frames with an optional ground-truth pose, optionally live, slow
 // or failing at a given frame. Lets runner tests control timing and failures exactly.
 #include <chrono>
+#include <fstream>
 #include <thread>
 
 #include "yolotag/errors.hpp"
@@ -23,6 +24,8 @@ class TestSource final : public Source {
     s.add_double("sleep_ms", 0.0).range(0, 10000).describe("sleep before each frame");
     s.add_int("fail_at", -1).at_least(-1).describe("throw StageError at this frame (-1: never)");
     s.add_enum("pattern", {"index", "zeros"}, "index").describe("image content");
+    s.add_string("ready_file", "").describe("create this file once `ready_after` frames are out (lets tests interrupt mid-run without guessing at timing)");
+    s.add_int("ready_after", 100).at_least(0).describe("see ready_file");
     return s;
   }
   void configure(const Params& p, const StageContext&) override {
@@ -35,6 +38,8 @@ class TestSource final : public Source {
     sleep_ms_ = p.get_double("sleep_ms");
     fail_at_ = p.get_int("fail_at");
     index_pattern_ = p.get_string("pattern") == "index";
+    ready_file_ = p.get_string("ready_file");
+    ready_after_ = p.get_int("ready_after");
   }
   std::optional<Frame> next() override {
     if (i_ >= count_) return std::nullopt;
@@ -50,13 +55,15 @@ class TestSource final : public Source {
       f.gt_world_from_body = p;
     }
     ++i_;
+    if (!ready_file_.empty() && i_ == ready_after_) std::ofstream(ready_file_) << i_;
     return f;
   }
   bool is_live() const override { return live_; }
   std::optional<std::size_t> frame_count() const override { return std::size_t(count_); }
 
  private:
-  std::int64_t count_ = 0, i_ = 0, fail_at_ = -1;
+  std::int64_t count_ = 0, i_ = 0, fail_at_ = -1, ready_after_ = 100;
+  std::string ready_file_;
   double fps_ = 30, sleep_ms_ = 0;
   int w_ = 8, h_ = 8;
   bool gt_ = true, live_ = false, index_pattern_ = true;

@@ -1,0 +1,270 @@
+#include "renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace yolotag::sim {
+namespace {
+
+// Bilinear fetch of a BGRA8 texel grid, two channels per 32-bit lane pair at once
+// (blue/red in one word, green/alpha in the other; 8-bit weights keep every lane < 2^16).
+inline std::uint32_t lerp_lanes(std::uint32_t a, std::uint32_t b, std::uint32_t w) {
+  return ((a * (256u - w) + b * w) >> 8) & 0x00ff00ffu;
+}
+
+inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float tv) {
+  const int w = level.width, h = level.height;
+  float fu = std::clamp(tu - 0.5f, 0.f, static_cast<float>(w) - 1.001f);
+  float fv = std::clamp(tv - 0.5f, 0.f, static_cast<float>(h) - 1.001f);
+  const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+  const std::uint32_t wu = static_cast<std::uint32_t>((fu - iu) * 256.f);
+  const std::uint32_t wv = static_cast<std::uint32_t>((fv - iv) * 256.f);
+  const std::uint32_t* p = level.texels.data() + static_cast<std::size_t>(iv) * w + iu;
+  const std::uint32_t a = p[0], b = p[1], c = p[w], d = p[w + 1];
+  const std::uint32_t m = 0x00ff00ffu;
+  const std::uint32_t rb = lerp_lanes(lerp_lanes(a & m, b & m, wu), lerp_lanes(c & m, d & m, wu), wv);
+  const std::uint32_t ga = lerp_lanes(lerp_lanes((a >> 8) & m, (b >> 8) & m, wu), lerp_lanes((c >> 8) & m, (d >> 8) & m, wu), wv);
+  return rb | (ga << 8);
+}
+
+// floor(log2(x)) for x >= 1 from the float's exponent bits.
+inline int floor_log2(float x) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, 4);
+  return static_cast<int>((bits >> 23) & 0xffu) - 127;
+}
+
+struct FaceSampler {
+  const TextureLevel* levels;
+  int nlevels;
+  int ua, va;
+  float u0, v0;
+  float su[16], sv[16];  // signed texels per metre per level
+  float lod_k;           // level-0 texels per (metre of distance / pixel) : texels_per_m / f
+};
+
+}  // namespace
+
+Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene)
+    : lens_(lens), rays_(lens), scene_(std::move(scene)) {}
+
+void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const {
+  bgr->create(lens_.height(), lens_.width(), CV_8UC3);
+  depth->resize(static_cast<std::size_t>(lens_.width()) * lens_.height());
+  render_room(world_from_camera, bgr, depth->data());
+  for (const SceneMarker& m : scene_->markers()) render_marker(m, world_from_camera, bgr, depth->data());
+  for (const Occluder& o : scene_->occluders()) render_occluder(o, world_from_camera, bgr, depth->data());
+}
+
+void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, float* depth) const {
+  const Eigen::Matrix3f R = world_from_camera.linear().cast<float>();
+  const Eigen::Vector3f o = world_from_camera.translation().cast<float>();
+  const Eigen::Vector3f lo = scene_->options().room_lo.cast<float>();
+  const Eigen::Vector3f hi = scene_->options().room_hi.cast<float>();
+  const float f_inv = static_cast<float>(1.0 / std::sqrt(lens_.fx() * lens_.fy()));
+
+  FaceSampler fs[6];
+  for (int f = 0; f < 6; ++f) {
+    const RoomFace& face = scene_->faces()[f];
+    FaceSampler& s = fs[f];
+    s.levels = face.texture.levels.data();
+    s.nlevels = std::min<int>(static_cast<int>(face.texture.levels.size()), 16);
+    s.ua = face.u_axis;
+    s.va = face.v_axis;
+    s.u0 = static_cast<float>(face.u_origin);
+    s.v0 = static_cast<float>(face.v_origin);
+    for (int l = 0; l < s.nlevels; ++l) {
+      s.su[l] = static_cast<float>(face.u_sign) * face.texture.levels[l].texels_per_m_u;
+      s.sv[l] = static_cast<float>(face.v_sign) * face.texture.levels[l].texels_per_m_v;
+    }
+    s.lod_k = face.texture.levels[0].texels_per_m_u * f_inv;
+  }
+
+  const int w = lens_.width(), h = lens_.height();
+  const float* rx = rays_.x();
+  const float* ry = rays_.y();
+  const float* rz = rays_.z();
+  for (int row = 0; row < h; ++row) {
+    std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
+    for (int col = 0; col < w; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * w + col;
+      const float d[3] = {R(0, 0) * rx[i] + R(0, 1) * ry[i] + R(0, 2) * rz[i],
+                          R(1, 0) * rx[i] + R(1, 1) * ry[i] + R(1, 2) * rz[i],
+                          R(2, 0) * rx[i] + R(2, 1) * ry[i] + R(2, 2) * rz[i]};
+      // Distance to the face the ray leaves through on each axis (+inf when parallel).
+      const float ad0 = std::abs(d[0]), ad1 = std::abs(d[1]), ad2 = std::abs(d[2]);
+      const float t0 = (d[0] >= 0.f ? hi[0] - o[0] : o[0] - lo[0]) / ad0;
+      const float t1 = (d[1] >= 0.f ? hi[1] - o[1] : o[1] - lo[1]) / ad1;
+      const float t2 = (d[2] >= 0.f ? hi[2] - o[2] : o[2] - lo[2]) / ad2;
+      int face;
+      float t, along;
+      if (t0 <= t1 && t0 <= t2) {
+        face = d[0] >= 0.f ? 1 : 0;
+        t = t0;
+        along = ad0;
+      } else if (t1 <= t2) {
+        face = d[1] >= 0.f ? 3 : 2;
+        t = t1;
+        along = ad1;
+      } else {
+        face = d[2] >= 0.f ? 5 : 4;
+        t = t2;
+        along = ad2;
+      }
+      const FaceSampler& s = fs[face];
+      const float hit_u = o[s.ua] + t * d[s.ua];
+      const float hit_v = o[s.va] + t * d[s.va];
+      // Footprint of the pixel on the face in level-0 texels: distance / (f cos(incidence)).
+      const float footprint = t * s.lod_k / along;
+      int level = footprint > 1.f ? floor_log2(footprint) : 0;
+      level = std::min(level, s.nlevels - 1);
+      const std::uint32_t c =
+          sample_bilinear(s.levels[level], (hit_u - s.u0) * s.su[level], (hit_v - s.v0) * s.sv[level]);
+      out[3 * col + 0] = static_cast<std::uint8_t>(c);
+      out[3 * col + 1] = static_cast<std::uint8_t>(c >> 8);
+      out[3 * col + 2] = static_cast<std::uint8_t>(c >> 16);
+      depth[i] = t;
+    }
+  }
+}
+
+bool Renderer::image_bounds(const std::vector<Eigen::Vector3d>& world_points, const Eigen::Isometry3d& world_from_camera,
+                            int* x0, int* y0, int* x1, int* y1) const {
+  const int w = lens_.width(), h = lens_.height();
+  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  double nx0 = 1e30, ny0 = 1e30, nx1 = -1e30, ny1 = -1e30;
+  bool all_front = true, any_front = false;
+  for (const Eigen::Vector3d& pw : world_points) {
+    const Eigen::Vector3d p = camera_from_world * pw;
+    if (p.z() < 0.02) {
+      all_front = false;
+      continue;
+    }
+    any_front = true;
+    nx0 = std::min(nx0, p.x() / p.z());
+    nx1 = std::max(nx1, p.x() / p.z());
+    ny0 = std::min(ny0, p.y() / p.z());
+    ny1 = std::max(ny1, p.y() / p.z());
+  }
+  if (!any_front) return false;
+  if (!all_front) {
+    *x0 = 0, *y0 = 0, *x1 = w, *y1 = h;
+    return true;
+  }
+  // Pinhole bounds widened by the lens' largest distortion shift (a few pixels for Bebop2),
+  // computed in the undistorted domain so that far off-image points cannot fold back.
+  const double margin = 3.0 + 0.02 * std::max(w, h) * (lens_.has_distortion() ? 1.0 : 0.0);
+  const double px0 = lens_.fx() * nx0 + lens_.cx() - margin, px1 = lens_.fx() * nx1 + lens_.cx() + margin;
+  const double py0 = lens_.fy() * ny0 + lens_.cy() - margin, py1 = lens_.fy() * ny1 + lens_.cy() + margin;
+  *x0 = static_cast<int>(std::clamp(std::floor(px0), 0.0, static_cast<double>(w)));
+  *x1 = static_cast<int>(std::clamp(std::ceil(px1), 0.0, static_cast<double>(w)));
+  *y0 = static_cast<int>(std::clamp(std::floor(py0), 0.0, static_cast<double>(h)));
+  *y1 = static_cast<int>(std::clamp(std::ceil(py1), 0.0, static_cast<double>(h)));
+  return *x1 > *x0 && *y1 > *y0;
+}
+
+void Renderer::render_marker(const SceneMarker& marker, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
+                             float* depth) const {
+  const MarkerTexture& tex = *marker.texture;
+  const Eigen::Isometry3d marker_from_camera = marker.world_from_marker.inverse() * world_from_camera;
+  const Eigen::Vector3d o = marker_from_camera.translation();
+  if (o.z() <= 1e-4) return;  // seen from behind or edge-on: the back of the sheet is not drawn
+  const double hs = tex.sheet_half_width();
+  std::vector<Eigen::Vector3d> sheet;
+  for (double su : {-1.0, 1.0})
+    for (double sv : {-1.0, 1.0}) sheet.push_back(marker.world_from_marker * Eigen::Vector3d(su * hs, sv * hs, 0.0));
+  int x0, y0, x1, y1;
+  if (!image_bounds(sheet, world_from_camera, &x0, &y0, &x1, &y1)) return;
+
+  // Ray r (optical frame) -> cell space: a homography. With rows R1, R2, R3 of the rotation
+  // marker_from_camera, the hit is u = (o.x R3 - o.z R1).r / R3.r, v likewise, and the
+  // distance along the unit ray is -o.z / R3.r.
+  const Eigen::Matrix3d R = marker_from_camera.linear();
+  const Eigen::RowVector3d hw = R.row(2);
+  const Eigen::RowVector3d hu = o.x() * R.row(2) - o.z() * R.row(0);
+  const Eigen::RowVector3d hv = o.y() * R.row(2) - o.z() * R.row(1);
+  const double ic = tex.cell_scale();
+  const double origin_cells = tex.to_cell_x(0.f);  // centre of the marker in cell space
+  const Eigen::RowVector3f Hx = (ic * hu + origin_cells * hw).cast<float>();
+  const Eigen::RowVector3f Hy = (origin_cells * hw - ic * hv).cast<float>();
+  const Eigen::RowVector3f Hw = hw.cast<float>();
+  const float neg_oz = static_cast<float>(-o.z());
+  const float inv_fx = static_cast<float>(1.0 / lens_.fx()), inv_fy = static_cast<float>(1.0 / lens_.fy());
+  const float lo = tex.sheet_lo(), hi = tex.sheet_hi();
+  const int grid = tex.grid_cells();
+  const Eigen::Vector3f tint = scene_->lighting().tint_bgr * 255.f;
+
+  const int w = lens_.width();
+  const float* rx = rays_.x();
+  const float* ry = rays_.y();
+  const float* rz = rays_.z();
+  for (int row = y0; row < y1; ++row) {
+    std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
+    for (int col = x0; col < x1; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * w + col;
+      const float r0 = rx[i], r1 = ry[i], r2 = rz[i];
+      const float den = Hw[0] * r0 + Hw[1] * r1 + Hw[2] * r2;
+      if (den >= -1e-6f) continue;  // ray misses the front of the sheet
+      const float t = neg_oz / den;
+      if (t > depth[i] * 1.0005f + 1e-3f) continue;  // something is in front
+      const float inv = 1.f / den;
+      const float cx = (Hx[0] * r0 + Hx[1] * r1 + Hx[2] * r2) * inv;
+      const float cy = (Hy[0] * r0 + Hy[1] * r1 + Hy[2] * r2) * inv;
+      // Footprint of the pixel in cells: derivative of the homography along the image axes,
+      // d r' / d px ~ (1/fx, 0, 0) for r' = r / r.z (homographies ignore the ray's scale).
+      const float sx = r2 * inv;
+      const float dcx_dx = (Hx[0] - cx * Hw[0]) * sx * inv_fx, dcx_dy = (Hx[1] - cx * Hw[1]) * sx * inv_fy;
+      const float dcy_dx = (Hy[0] - cy * Hw[0]) * sx * inv_fx, dcy_dy = (Hy[1] - cy * Hw[1]) * sx * inv_fy;
+      const float hx = 0.5f * (std::abs(dcx_dx) + std::abs(dcx_dy));
+      const float hy = 0.5f * (std::abs(dcy_dx) + std::abs(dcy_dy));
+      const float bx0 = cx - hx, bx1 = cx + hx, by0 = cy - hy, by1 = cy + hy;
+      if (bx1 <= lo || bx0 >= hi || by1 <= lo || by0 >= hi) continue;
+      float albedo, coverage;
+      const int ix0 = static_cast<int>(bx0), ix1 = static_cast<int>(bx1);
+      const int iy0 = static_cast<int>(by0), iy1 = static_cast<int>(by1);
+      if (ix0 == ix1 && iy0 == iy1 && bx0 >= lo && bx1 <= hi && by0 >= lo && by1 <= hi && ix0 >= 0 &&
+          ix0 < grid && iy0 >= 0 && iy0 < grid) {
+        albedo = tex.cell_albedo(ix0, iy0);  // the footprint lies inside one cell
+        coverage = 1.f;
+      } else {
+        albedo = tex.box_mean(bx0, bx1, by0, by1, &coverage);
+        if (coverage <= 0.f) continue;
+      }
+      const float e = marker.e0 + marker.ex * cx + marker.ey * cy;
+      const float v = albedo * e;
+      std::uint8_t* px = out + 3 * col;
+      for (int ch = 0; ch < 3; ++ch) {
+        const float value = std::min(v * tint[ch], 255.f);
+        px[ch] = static_cast<std::uint8_t>(coverage * value + (1.f - coverage) * px[ch] + 0.5f);
+      }
+      if (coverage > 0.5f) depth[i] = t;
+    }
+  }
+}
+
+void Renderer::render_occluder(const Occluder& occ, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
+                               float* depth) const {
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.emplace_back(k & 1 ? occ.hi.x() : occ.lo.x(), k & 2 ? occ.hi.y() : occ.lo.y(), k & 4 ? occ.hi.z() : occ.lo.z());
+  int x0, y0, x1, y1;
+  if (!image_bounds(corners, world_from_camera, &x0, &y0, &x1, &y1)) return;
+  const Eigen::Matrix3d R = world_from_camera.linear();
+  const Eigen::Vector3d o = world_from_camera.translation();
+  const int w = lens_.width();
+  for (int row = y0; row < y1; ++row) {
+    std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
+    for (int col = x0; col < x1; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * w + col;
+      const Eigen::Vector3d d = R * rays_.ray(col, row);
+      int face;
+      const double t = occ.intersect(o, d, &face);
+      if (t <= 0.0 || t >= depth[i]) continue;
+      for (int ch = 0; ch < 3; ++ch) out[3 * col + ch] = static_cast<std::uint8_t>(std::min(occ.face_bgr[face][ch], 255.f));
+      depth[i] = static_cast<float>(t);
+    }
+  }
+}
+
+}  // namespace yolotag::sim

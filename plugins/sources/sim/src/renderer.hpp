@@ -1,0 +1,51 @@
+#pragma once
+// Renders the sharp (infinitely short exposure) image of the scene seen by the rendering lens
+// from a camera pose, and the distance along each pixel's ray (for motion blur).
+//
+// How: per-pixel ray casting with rays undistorted once (RayTable). The room is a box, so
+// each ray leaves it through exactly one face: three plane distances, the nearest wins, one
+// bilinear fetch from that face's mip level chosen by the pixel's footprint. Markers are
+// drawn over their image bounding box with exact area sampling of the pixel footprint in
+// cell space (MarkerTexture::box_mean), blended by coverage with what lies behind them.
+// Occluders are drawn last, depth tested.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "lens.hpp"
+#include "scene.hpp"
+
+namespace yolotag::sim {
+
+class Renderer {
+ public:
+  Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene);
+
+  // world_from_camera: the optical frame (x right, y down, z forward) in the world.
+  // bgr: CV_8UC3, (re)allocated to the lens size; depth: metres along each pixel's ray.
+  void render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const;
+
+  const CameraModel& lens() const { return lens_; }
+  const RayTable& rays() const { return rays_; }
+  const Scene& scene() const { return *scene_; }
+
+ private:
+  void render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, float* depth) const;
+  void render_marker(const SceneMarker& marker, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
+                     float* depth) const;
+  void render_occluder(const Occluder& occluder, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
+                       float* depth) const;
+  // Image rectangle [x0, x1) x [y0, y1) that may show the given world points' hull; the whole
+  // image when a point is behind or too close to the camera. False when surely off-image.
+  bool image_bounds(const std::vector<Eigen::Vector3d>& world_points, const Eigen::Isometry3d& world_from_camera,
+                    int* x0, int* y0, int* x1, int* y1) const;
+
+  CameraModel lens_;
+  RayTable rays_;
+  std::shared_ptr<const Scene> scene_;
+};
+
+}  // namespace yolotag::sim

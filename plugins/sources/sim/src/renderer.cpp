@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace yolotag::sim {
 namespace {
 
@@ -21,11 +25,26 @@ inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float 
   const std::uint32_t wu = static_cast<std::uint32_t>((fu - iu) * 256.f);
   const std::uint32_t wv = static_cast<std::uint32_t>((fv - iv) * 256.f);
   const std::uint32_t* p = level.texels.data() + static_cast<std::size_t>(iv) * w + iu;
+#if defined(__SSE2__)
+  // Four texels as 16-bit lanes; 8-bit weights keep every product below 2^16.
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i top = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+  const __m128i bot = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + w)), zero);
+  const __m128i wx = _mm_set_epi16(wu, wu, wu, wu, 256 - wu, 256 - wu, 256 - wu, 256 - wu);
+  __m128i t = _mm_mullo_epi16(top, wx);
+  __m128i b = _mm_mullo_epi16(bot, wx);
+  t = _mm_srli_epi16(_mm_add_epi16(t, _mm_srli_si128(t, 8)), 8);
+  b = _mm_srli_epi16(_mm_add_epi16(b, _mm_srli_si128(b, 8)), 8);
+  const __m128i r = _mm_srli_epi16(_mm_add_epi16(_mm_mullo_epi16(t, _mm_set1_epi16(256 - wv)),
+                                                 _mm_mullo_epi16(b, _mm_set1_epi16(wv))), 8);
+  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(r, r)));
+#else
   const std::uint32_t a = p[0], b = p[1], c = p[w], d = p[w + 1];
   const std::uint32_t m = 0x00ff00ffu;
   const std::uint32_t rb = lerp_lanes(lerp_lanes(a & m, b & m, wu), lerp_lanes(c & m, d & m, wu), wv);
   const std::uint32_t ga = lerp_lanes(lerp_lanes((a >> 8) & m, (b >> 8) & m, wu), lerp_lanes((c >> 8) & m, (d >> 8) & m, wu), wv);
   return rb | (ga << 8);
+#endif
 }
 
 // floor(log2(x)) for x >= 1 from the float's exponent bits.
@@ -47,7 +66,22 @@ struct FaceSampler {
 }  // namespace
 
 Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene)
-    : lens_(lens), rays_(lens), scene_(std::move(scene)) {}
+    : lens_(lens), rays_(lens), scene_(std::move(scene)) {
+  // Exact rays through the block corners (pixel coordinates multiples of kBlock; the last
+  // ones may lie just outside the image, which the lens model handles).
+  blocks_x_ = (lens_.width() + kBlock - 1) / kBlock;
+  blocks_y_ = (lens_.height() + kBlock - 1) / kBlock;
+  grid_rays_.resize(3 * static_cast<std::size_t>(blocks_x_ + 1) * (blocks_y_ + 1));
+  for (int j = 0; j <= blocks_y_; ++j)
+    for (int i = 0; i <= blocks_x_; ++i) {
+      const Eigen::Vector2d n = undistort_pixel(lens_, Eigen::Vector2d(i * kBlock, j * kBlock));
+      const Eigen::Vector3d d = Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
+      const std::size_t k = 3 * (static_cast<std::size_t>(j) * (blocks_x_ + 1) + i);
+      grid_rays_[k] = static_cast<float>(d.x());
+      grid_rays_[k + 1] = static_cast<float>(d.y());
+      grid_rays_[k + 2] = static_cast<float>(d.z());
+    }
+}
 
 void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const {
   bgr->create(lens_.height(), lens_.width(), CV_8UC3);
@@ -56,6 +90,58 @@ void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, 
   for (const SceneMarker& m : scene_->markers()) render_marker(m, world_from_camera, bgr, depth->data());
   for (const Occluder& o : scene_->occluders()) render_occluder(o, world_from_camera, bgr, depth->data());
 }
+
+namespace {
+
+// Where one ray leaves the room: face, distance, face coordinates (metres) and the pixel's
+// footprint on the face in level-0 texels.
+struct RoomHit {
+  int face;
+  float t, u, v, footprint;
+};
+
+inline RoomHit cast_room(const float d[3], const Eigen::Vector3f& o, const Eigen::Vector3f& lo,
+                         const Eigen::Vector3f& hi, const FaceSampler* fs) {
+  // Distance to the face the ray leaves through on each axis (+inf when parallel).
+  const float ad0 = std::abs(d[0]), ad1 = std::abs(d[1]), ad2 = std::abs(d[2]);
+  const float t0 = (d[0] >= 0.f ? hi[0] - o[0] : o[0] - lo[0]) / ad0;
+  const float t1 = (d[1] >= 0.f ? hi[1] - o[1] : o[1] - lo[1]) / ad1;
+  const float t2 = (d[2] >= 0.f ? hi[2] - o[2] : o[2] - lo[2]) / ad2;
+  RoomHit h;
+  float along;
+  if (t0 <= t1 && t0 <= t2) {
+    h.face = d[0] >= 0.f ? 1 : 0;
+    h.t = t0;
+    along = ad0;
+  } else if (t1 <= t2) {
+    h.face = d[1] >= 0.f ? 3 : 2;
+    h.t = t1;
+    along = ad1;
+  } else {
+    h.face = d[2] >= 0.f ? 5 : 4;
+    h.t = t2;
+    along = ad2;
+  }
+  const FaceSampler& s = fs[h.face];
+  h.u = o[s.ua] + h.t * d[s.ua];
+  h.v = o[s.va] + h.t * d[s.va];
+  // Footprint of the pixel on the face: distance / (f cos(incidence)), in texels.
+  h.footprint = h.t * s.lod_k / along;
+  return h;
+}
+
+inline int mip_level(float footprint, int nlevels) {
+  const int level = footprint > 1.f ? floor_log2(footprint) : 0;
+  return std::min(level, nlevels - 1);
+}
+
+inline void store(std::uint8_t* px, std::uint32_t c) {
+  px[0] = static_cast<std::uint8_t>(c);
+  px[1] = static_cast<std::uint8_t>(c >> 8);
+  px[2] = static_cast<std::uint8_t>(c >> 16);
+}
+
+}  // namespace
 
 void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, float* depth) const {
   const Eigen::Matrix3f R = world_from_camera.linear().cast<float>();
@@ -80,51 +166,77 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
     }
     s.lod_k = face.texture.levels[0].texels_per_m_u * f_inv;
   }
+  auto world_dir = [&R](float x, float y, float z, float d[3]) {
+    d[0] = R(0, 0) * x + R(0, 1) * y + R(0, 2) * z;
+    d[1] = R(1, 0) * x + R(1, 1) * y + R(1, 2) * z;
+    d[2] = R(2, 0) * x + R(2, 1) * y + R(2, 2) * z;
+  };
+
+  // Exact hits on the block-corner grid.
+  const int gw = blocks_x_ + 1, gh = blocks_y_ + 1;
+  std::vector<RoomHit> grid(static_cast<std::size_t>(gw) * gh);
+  for (int j = 0; j < gh; ++j)
+    for (int i = 0; i < gw; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * gw + i;
+      float d[3];
+      world_dir(grid_rays_[3 * k], grid_rays_[3 * k + 1], grid_rays_[3 * k + 2], d);
+      grid[k] = cast_room(d, o, lo, hi, fs);
+    }
 
   const int w = lens_.width(), h = lens_.height();
   const float* rx = rays_.x();
   const float* ry = rays_.y();
   const float* rz = rays_.z();
-  for (int row = 0; row < h; ++row) {
-    std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
-    for (int col = 0; col < w; ++col) {
-      const std::size_t i = static_cast<std::size_t>(row) * w + col;
-      const float d[3] = {R(0, 0) * rx[i] + R(0, 1) * ry[i] + R(0, 2) * rz[i],
-                          R(1, 0) * rx[i] + R(1, 1) * ry[i] + R(1, 2) * rz[i],
-                          R(2, 0) * rx[i] + R(2, 1) * ry[i] + R(2, 2) * rz[i]};
-      // Distance to the face the ray leaves through on each axis (+inf when parallel).
-      const float ad0 = std::abs(d[0]), ad1 = std::abs(d[1]), ad2 = std::abs(d[2]);
-      const float t0 = (d[0] >= 0.f ? hi[0] - o[0] : o[0] - lo[0]) / ad0;
-      const float t1 = (d[1] >= 0.f ? hi[1] - o[1] : o[1] - lo[1]) / ad1;
-      const float t2 = (d[2] >= 0.f ? hi[2] - o[2] : o[2] - lo[2]) / ad2;
-      int face;
-      float t, along;
-      if (t0 <= t1 && t0 <= t2) {
-        face = d[0] >= 0.f ? 1 : 0;
-        t = t0;
-        along = ad0;
-      } else if (t1 <= t2) {
-        face = d[1] >= 0.f ? 3 : 2;
-        t = t1;
-        along = ad1;
-      } else {
-        face = d[2] >= 0.f ? 5 : 4;
-        t = t2;
-        along = ad2;
+  constexpr float kInvB = 1.f / kBlock;
+  for (int by = 0; by < blocks_y_; ++by) {
+    const int y0 = by * kBlock, y1 = std::min(y0 + kBlock, h);
+    for (int bx = 0; bx < blocks_x_; ++bx) {
+      const int x0 = bx * kBlock, x1 = std::min(x0 + kBlock, w);
+      const RoomHit& c00 = grid[static_cast<std::size_t>(by) * gw + bx];
+      const RoomHit& c10 = grid[static_cast<std::size_t>(by) * gw + bx + 1];
+      const RoomHit& c01 = grid[static_cast<std::size_t>(by + 1) * gw + bx];
+      const RoomHit& c11 = grid[static_cast<std::size_t>(by + 1) * gw + bx + 1];
+      if (c00.face == c10.face && c00.face == c01.face && c00.face == c11.face) {
+        // The whole block sees one face: the ray -> face map is smooth there, so texture
+        // coordinates and distance are interpolated bilinearly from the corners, and the
+        // block uses one mip level.
+        const FaceSampler& s = fs[c00.face];
+        const int level = mip_level(0.25f * (c00.footprint + c10.footprint + c01.footprint + c11.footprint), s.nlevels);
+        const TextureLevel& tex = s.levels[level];
+        const float su = s.su[level], sv = s.sv[level];
+        auto tu = [&](const RoomHit& c) { return (c.u - s.u0) * su; };
+        auto tv = [&](const RoomHit& c) { return (c.v - s.v0) * sv; };
+        const float u00 = tu(c00), u10 = tu(c10), u01 = tu(c01), u11 = tu(c11);
+        const float v00 = tv(c00), v10 = tv(c10), v01 = tv(c01), v11 = tv(c11);
+        for (int y = y0; y < y1; ++y) {
+          const float fy = (y - y0) * kInvB;
+          const float ul = u00 + (u01 - u00) * fy, ur = u10 + (u11 - u10) * fy;
+          const float vl = v00 + (v01 - v00) * fy, vr = v10 + (v11 - v10) * fy;
+          const float tl = c00.t + (c01.t - c00.t) * fy, tr = c10.t + (c11.t - c10.t) * fy;
+          const float du = (ur - ul) * kInvB, dv = (vr - vl) * kInvB, dt = (tr - tl) * kInvB;
+          std::uint8_t* out = bgr->ptr<std::uint8_t>(y) + 3 * x0;
+          float* dep = depth + static_cast<std::size_t>(y) * w + x0;
+          for (int x = 0; x < x1 - x0; ++x) {
+            store(out + 3 * x, sample_bilinear(tex, ul + du * x, vl + dv * x));
+            dep[x] = tl + dt * x;
+          }
+        }
+        continue;
       }
-      const FaceSampler& s = fs[face];
-      const float hit_u = o[s.ua] + t * d[s.ua];
-      const float hit_v = o[s.va] + t * d[s.va];
-      // Footprint of the pixel on the face in level-0 texels: distance / (f cos(incidence)).
-      const float footprint = t * s.lod_k / along;
-      int level = footprint > 1.f ? floor_log2(footprint) : 0;
-      level = std::min(level, s.nlevels - 1);
-      const std::uint32_t c =
-          sample_bilinear(s.levels[level], (hit_u - s.u0) * s.su[level], (hit_v - s.v0) * s.sv[level]);
-      out[3 * col + 0] = static_cast<std::uint8_t>(c);
-      out[3 * col + 1] = static_cast<std::uint8_t>(c >> 8);
-      out[3 * col + 2] = static_cast<std::uint8_t>(c >> 16);
-      depth[i] = t;
+      // A face boundary crosses the block: exact per-pixel casts.
+      for (int y = y0; y < y1; ++y) {
+        std::uint8_t* out = bgr->ptr<std::uint8_t>(y);
+        for (int x = x0; x < x1; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+          float d[3];
+          world_dir(rx[i], ry[i], rz[i], d);
+          const RoomHit hit = cast_room(d, o, lo, hi, fs);
+          const FaceSampler& s = fs[hit.face];
+          const int level = mip_level(hit.footprint, s.nlevels);
+          store(out + 3 * x, sample_bilinear(s.levels[level], (hit.u - s.u0) * s.su[level], (hit.v - s.v0) * s.sv[level]));
+          depth[i] = hit.t;
+        }
+      }
     }
   }
 }

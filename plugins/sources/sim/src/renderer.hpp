@@ -43,9 +43,12 @@ class Renderer {
   bool image_bounds(const std::vector<Eigen::Vector3d>& world_points, const Eigen::Isometry3d& world_from_camera,
                     int* x0, int* y0, int* x1, int* y1) const;
 
+  static constexpr int kBlock = 8;  // room pixels are interpolated inside kBlock^2 blocks
   CameraModel lens_;
   RayTable rays_;
   std::shared_ptr<const Scene> scene_;
+  int blocks_x_ = 0, blocks_y_ = 0;
+  std::vector<float> grid_rays_;  // xyz of the rays through the block corners
 };
 
 }  // namespace yolotag::sim

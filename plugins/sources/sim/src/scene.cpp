@@ -18,8 +18,6 @@ struct Albedo {
   bool emissive = false;
 };
 
-float box_mask(double a, double lo, double hi) { return a >= lo && a < hi ? 1.f : 0.f; }
-
 // Painted plaster: low-frequency blotches and fine grain around a base colour.
 Eigen::Vector3f paint(const Eigen::Vector3f& base, double u, double v, std::uint32_t seed) {
   const float blotch = fbm(u, v, 0.9f, 3, seed) - 0.5f;
@@ -269,8 +267,9 @@ void Scene::build_lighting() {
   const double lamp = lamps_only.irradiance(ref, ref_n);
   for (auto& l : lighting_.lights) l.power *= (1.0 - lighting_.ambient) / std::max(lamp, 1e-9);
   if (options_.illumination_gradient > 0.0) {
-    // A window on the x = lo wall: a bright source low on that side, adding a strong gradient.
-    const Eigen::Vector3d w(lo.x() + 0.05, ref.y() - 1.5, 1.5);
+    // Daylight through a window in the x = lo wall: a source outside the room on that side,
+    // so that irradiance falls off smoothly across the room (a left-to-right gradient).
+    const Eigen::Vector3d w(lo.x() - 6.0, ref.y() - 2.0, 1.8);
     Lighting window;
     window.ambient = 0.0;
     window.lights.push_back({w, 1.0, false});
@@ -310,6 +309,19 @@ void Scene::bake_faces() {
     level.width = static_cast<int>(std::ceil((hi[d.ua] - lo[d.ua]) / texel));
     level.height = static_cast<int>(std::ceil((hi[d.va] - lo[d.va]) / texel));
     level.texels.resize(static_cast<std::size_t>(level.width) * level.height);
+    // Irradiance varies slowly: evaluate it on a coarse grid and interpolate.
+    const double step = 0.04;
+    const int gw = static_cast<int>(std::ceil(level.width * texel / step)) + 2;
+    const int gh = static_cast<int>(std::ceil(level.height * texel / step)) + 2;
+    std::vector<float> e_grid(static_cast<std::size_t>(gw) * gh);
+    for (int gj = 0; gj < gh; ++gj)
+      for (int gi = 0; gi < gw; ++gi) {
+        Eigen::Vector3d p;
+        p[d.axis] = face.coord;
+        p[d.ua] = face.u_origin + d.us * gi * step;
+        p[d.va] = face.v_origin + d.vs * gj * step;
+        e_grid[gj * gw + gi] = static_cast<float>(lighting_.irradiance(p, face.normal));
+      }
     for (int j = 0; j < level.height; ++j)
       for (int i = 0; i < level.width; ++i) {
         Eigen::Vector3d p;
@@ -322,7 +334,12 @@ void Scene::bake_faces() {
         if (a.emissive) {
           bgr = Eigen::Vector3f(250.f, 254.f, 255.f);
         } else {
-          const float e = static_cast<float>(lighting_.irradiance(p, face.normal));
+          const double gx = (i + 0.5) * texel / step, gy = (j + 0.5) * texel / step;
+          const int ix = static_cast<int>(gx), iy = static_cast<int>(gy);
+          const float fx = static_cast<float>(gx - ix), fy = static_cast<float>(gy - iy);
+          const float* g0 = &e_grid[iy * gw + ix];
+          const float* g1 = g0 + gw;
+          const float e = (g0[0] * (1 - fx) + g0[1] * fx) * (1 - fy) + (g1[0] * (1 - fx) + g1[1] * fx) * fy;
           bgr = (bgr.array() * lighting_.tint_bgr.array()).matrix() * (255.f * e);
         }
         level.texels[j * level.width + i] = pack_bgra(bgr);

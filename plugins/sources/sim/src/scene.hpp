@@ -83,8 +83,8 @@ struct SceneOptions {
   int occluders = 0;                 // number of poles
   std::uint64_t occluder_seed = 0;
   std::uint32_t texture_seed = 0;    // varies the room's textures
-  double wall_texel_m = 0.004;       // texture resolution of the marker wall
-  double texel_m = 0.008;            // of the other faces
+  double wall_texel_m = 0.005;       // texture resolution of the marker wall
+  double texel_m = 0.01;             // of the other faces
 };
 
 class Scene {

@@ -1,0 +1,32 @@
+# The `sim` source: the paper's lab rendered from a simulated Bebop2 flight, with ground truth.
+find_package(apriltag REQUIRED)
+
+# The simulator's logic (trajectories, scene, renderer, sensor model) as a static library that
+# the plugin, its tests and its benchmark share.
+add_library(yolotag_sim_core STATIC
+  src/min_snap.cpp
+  src/paths.cpp
+  src/flight.cpp
+  src/tag_family.cpp
+  src/marker_texture.cpp
+  src/procedural.cpp
+  src/scene.cpp
+  src/lens.cpp
+  src/renderer.cpp
+  src/motion_blur.cpp
+  src/sensor.cpp
+  src/ground_truth.cpp
+  src/realism.cpp
+  src/frame_generator.cpp
+)
+target_include_directories(yolotag_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(yolotag_sim_core PUBLIC yolotag yaml-cpp opencv_imgcodecs apriltag::apriltag
+                                              apriltag::apriltag-utils)
+target_compile_options(yolotag_sim_core PRIVATE -Wall -Wextra)
+set_target_properties(yolotag_sim_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+yolotag_add_plugin(sim source SOURCES sim_source.cpp LIBRARIES yolotag_sim_core)
+
+if(YOLOTAG_BUILD_TESTS)
+  yolotag_add_plugin_test(test_sim_min_snap SOURCES tests/test_min_snap.cpp LIBRARIES yolotag_sim_core)
+endif()

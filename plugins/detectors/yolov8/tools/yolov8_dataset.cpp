@@ -1,0 +1,211 @@
+// yolov8-dataset: writes a YOLO pose-format data set (images/<split>/*.jpg,
+// labels/<split>/*.txt, data.yaml) from any pipeline's source. Labels come either from the
+// frames' ground truth (the sim source) or from the pipeline's detector (auto-labelling of
+// real footage: camera -> apriltag -> labels, the paper's way).
+//
+//   yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N]
+//                  [--max N] [--labels gt|detector] [--min-visible F] [--min-side PX]
+//                  [--ids 1,2,...] [--jpeg-quality Q] [--set key.path=value ...]
+//
+// Label line: `class cx cy w h x1 y1 v1 ... x4 y4 v4`, normalised by the image size; corners
+// TL, TR, BR, BL; v = 2 inside the image, 0 outside. Class k is the k-th id of --ids (default:
+// the map's ids in ascending order, else 0..N-1 by id).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "yolotag/detector.hpp"
+#include "yolotag/errors.hpp"
+#include "yolotag/pipeline_config.hpp"
+#include "yolotag/plugin_registry.hpp"
+#include "yolotag/source.hpp"
+
+namespace fs = std::filesystem;
+using namespace yolotag;
+
+namespace {
+
+struct Options {
+  fs::path pipeline, out;
+  std::string split = "train", prefix = "f", labels = "gt";
+  std::size_t every = 1, max = 0;
+  double min_visible = 0.5, min_side = 4.0;
+  int jpeg_quality = 95;
+  std::vector<int> ids;
+  std::vector<Override> overrides;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "yolov8-dataset: " << why << "\n"
+            << "usage: yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N] [--max N]\n"
+            << "       [--labels gt|detector] [--min-visible F] [--min-side PX] [--ids 1,2,..] [--jpeg-quality Q]\n"
+            << "       [--set key.path=value ...]\n";
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--out") o.out = val();
+      else if (a == "--split") o.split = val();
+      else if (a == "--prefix") o.prefix = val();
+      else if (a == "--labels") o.labels = val();
+      else if (a == "--every") o.every = std::stoul(val());
+      else if (a == "--max") o.max = std::stoul(val());
+      else if (a == "--min-visible") o.min_visible = std::stod(val());
+      else if (a == "--min-side") o.min_side = std::stod(val());
+      else if (a == "--jpeg-quality") o.jpeg_quality = std::stoi(val());
+      else if (a == "--set") o.overrides.push_back(Override::parse(val()));
+      else if (a == "--ids") {
+        std::stringstream ss(val());
+        std::string t;
+        while (std::getline(ss, t, ',')) o.ids.push_back(std::stoi(t));
+      } else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
+      else if (o.pipeline.empty()) o.pipeline = a;
+      else usage("more than one pipeline file: " + a);
+    } catch (const std::invalid_argument&) {
+      usage("bad number for " + a);
+    }
+  }
+  if (o.pipeline.empty()) usage("no pipeline file");
+  if (o.out.empty()) usage("--out DIR is required");
+  if (o.labels != "gt" && o.labels != "detector") usage("--labels must be gt or detector");
+  if (o.every == 0) usage("--every must be >= 1");
+  return o;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+// One label line, or "" when the marker is not a usable object.
+std::string label_line(const Detection& d, int cls, int w, int h, double min_side) {
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  for (const auto& c : d.corners) {
+    x0 = std::min(x0, c.x), x1 = std::max(x1, c.x);
+    y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+  }
+  // Box of the corners clipped to the image (pixel edges at -0.5 and size - 0.5).
+  x0 = std::max(x0, -0.5), y0 = std::max(y0, -0.5), x1 = std::min(x1, w - 0.5), y1 = std::min(y1, h - 0.5);
+  if (x1 - x0 < min_side || y1 - y0 < min_side) return "";
+  // Normalised coordinates measure from the image's outer edge (-0.5), as YOLO tools do.
+  auto nx = [&](double x) { return (x + 0.5) / w; };
+  auto ny = [&](double y) { return (y + 0.5) / h; };
+  std::string s = std::to_string(cls) + " " + fmt(nx(0.5 * (x0 + x1))) + " " + fmt(ny(0.5 * (y0 + y1))) + " " +
+                  fmt((x1 - x0) / w) + " " + fmt((y1 - y0) / h);
+  for (const auto& c : d.corners) {
+    const bool inside = c.x >= -0.5 && c.y >= -0.5 && c.x <= w - 0.5 && c.y <= h - 0.5;
+    s += " " + fmt(nx(c.x)) + " " + fmt(ny(c.y)) + (inside ? " 2" : " 0");
+  }
+  return s;
+}
+
+int run(const Options& o) {
+  PluginRegistry registry;
+  registry.scan(PluginRegistry::search_path({}));
+  PipelineConfig cfg = load_pipeline(o.pipeline, o.overrides, registry);
+  if (o.labels == "detector" && !cfg.detector)
+    throw ConfigError("detector", "--labels detector needs a detector in the pipeline");
+
+  std::vector<int> ids = o.ids;
+  if (ids.empty() && cfg.map)
+    for (const Landmark& l : cfg.map->landmarks()) ids.push_back(l.id);
+  std::sort(ids.begin(), ids.end());
+  if (ids.empty()) usage("no class ids: give --ids or a map in the pipeline");
+
+  auto context = [&](const std::string& stage) {
+    StageContext c;
+    c.stage = stage;
+    c.camera = cfg.camera;
+    c.map = cfg.map;
+    c.body_from_camera = cfg.camera_mount.body_from_camera();
+    c.pipeline_dir = cfg.file.parent_path();
+    return c;
+  };
+  StagePtr<Detector> detector;
+  if (o.labels == "detector") {
+    detector = cfg.detector->library->create_as<Detector>();
+    detector->configure(cfg.detector->params, context("detector"));
+  }
+  StagePtr<Source> source = cfg.source.library->create_as<Source>();
+  source->configure(cfg.source.params, context("source"));
+
+  const fs::path img_dir = o.out / "images" / o.split, lab_dir = o.out / "labels" / o.split;
+  fs::create_directories(img_dir);
+  fs::create_directories(lab_dir);
+  std::size_t seen = 0, written = 0, objects = 0;
+  while (auto frame = source->next()) {
+    if (seen++ % o.every != 0) continue;
+    if (frame->image.empty()) continue;
+    const int w = frame->image.cols, h = frame->image.rows;
+    std::vector<Detection> markers;
+    if (detector) {
+      markers = detector->detect(*frame);
+    } else {
+      for (const Detection& d : frame->gt_markers)
+        if (d.confidence >= o.min_visible) markers.push_back(d);
+    }
+    std::string text;
+    for (const Detection& d : markers) {
+      const auto it = std::find(ids.begin(), ids.end(), d.id);
+      if (it == ids.end()) continue;
+      const std::string line = label_line(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
+      if (line.empty()) continue;
+      text += line + "\n";
+      ++objects;
+    }
+    char name[64];
+    std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(frame->seq));
+    const std::string stem = o.prefix + "_" + name;
+    if (!cv::imwrite((img_dir / (stem + ".jpg")).string(), frame->image,
+                     {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality}))
+      throw StageError("yolov8-dataset", "cannot write " + (img_dir / (stem + ".jpg")).string());
+    std::ofstream(lab_dir / (stem + ".txt")) << text;
+    ++written;
+    if (o.max && written >= o.max) break;
+  }
+  source->close();
+  if (detector) detector->close();
+
+  // data.yaml: class names and the marker id of each class, keypoint layout.
+  std::ofstream y(o.out / "data.yaml");
+  y << "path: .\nkpt_shape: [4, 3]\nnames:\n";
+  for (std::size_t k = 0; k < ids.size(); ++k) y << "  " << k << ": tag36h11_" << ids[k] << "\n";
+  y << "ids: [";
+  for (std::size_t k = 0; k < ids.size(); ++k) y << (k ? ", " : "") << ids[k];
+  y << "]\n";
+  std::cout << o.split << "/" << o.prefix << ": " << written << " images, " << objects << " markers (" << seen
+            << " frames seen)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  try {
+    return run(o);
+  } catch (const ConfigError& e) {
+    for (const auto& issue : e.issues()) std::cerr << "yolov8-dataset: " << issue.to_string() << "\n";
+    if (e.issues().empty()) std::cerr << "yolov8-dataset: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "yolov8-dataset: " << e.what() << "\n";
+    return 1;
+  }
+}

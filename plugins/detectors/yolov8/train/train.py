@@ -11,11 +11,17 @@ every `save_every` iterations and at every epoch's end, keeps OUT/best.pt (best 
 mAP50-95 of the EMA weights), and appends progress to OUT/progress.log (text) and
 OUT/metrics.jsonl (one JSON object per validation).
 """
+import os
+
+# libgomp's threads spin while they wait by default; on a shared, oversubscribed CPU that makes
+# 2-thread training 10-40x slower (measured: a batch of 8 at 448x256 took 26 s instead of
+# 1.5-2 s). Passive waiting must be chosen before torch loads libgomp.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 import argparse
 import copy
 import json
 import math
-import os
 import random
 import sys
 import time

@@ -1,0 +1,72 @@
+#include "model_spec.hpp"
+
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace yolotag::yolov8 {
+
+const char* to_string(Layout layout) {
+  switch (layout) {
+    case Layout::kRaw: return "raw";
+    case Layout::kDetect: return "detect";
+    case Layout::kPose: return "pose";
+  }
+  return "?";
+}
+
+std::filesystem::path sidecar_path(const std::filesystem::path& onnx_path) {
+  std::filesystem::path p = onnx_path;
+  p.replace_extension(".yaml");
+  return std::filesystem::exists(p) ? p : std::filesystem::path();
+}
+
+ModelSpec load_model_spec(const std::filesystem::path& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  auto fail = [&](const std::string& key, const std::string& why) -> std::runtime_error {
+    return std::runtime_error(path.string() + ": " + key + ": " + why);
+  };
+  ModelSpec s;
+  try {
+    const std::string format = root["format"] ? root["format"].as<std::string>() : "yolotag-raw-v1";
+    if (format == "yolotag-raw-v1") s.layout = Layout::kRaw;
+    else if (format == "ultralytics-detect") s.layout = Layout::kDetect;
+    else if (format == "ultralytics-pose") s.layout = Layout::kPose;
+    else throw fail("format", "'" + format + "' is not one of yolotag-raw-v1, ultralytics-detect, ultralytics-pose");
+    if (const YAML::Node in = root["input"]) {
+      if (in["width"]) s.input_width = in["width"].as<int>();
+      if (in["height"]) s.input_height = in["height"].as<int>();
+      if (in["letterbox_pad"]) s.pad_value = in["letterbox_pad"].as<int>();
+      if (in["channels"] && in["channels"].as<std::string>() != "bgr")
+        throw fail("input.channels", "only bgr input is supported");
+    }
+    if (!root["nc"]) throw fail("nc", "missing (number of classes)");
+    s.nc = root["nc"].as<int>();
+    if (s.nc < 1) throw fail("nc", "must be >= 1");
+    if (root["reg_max"]) s.reg_max = root["reg_max"].as<int>();
+    if (root["nkpt"]) s.nkpt = root["nkpt"].as<int>();
+    if (s.nkpt != 0 && s.nkpt != 4) throw fail("nkpt", "must be 0 or 4 (the marker's corners)");
+    if (root["strides"]) s.strides = root["strides"].as<std::vector<int>>();
+    if (root["outputs"]) s.outputs = root["outputs"].as<std::vector<std::string>>();
+    if (root["ids"]) s.ids = root["ids"].as<std::vector<int>>();
+    if (!s.ids.empty() && static_cast<int>(s.ids.size()) != s.nc)
+      throw fail("ids", std::to_string(s.ids.size()) + " ids for " + std::to_string(s.nc) + " classes");
+    if (root["family"]) s.family = root["family"].as<std::string>();
+    if (root["conf"]) s.confidence = root["conf"].as<double>();
+    if (s.layout == Layout::kPose && s.nkpt == 0) s.nkpt = 4;
+    if (s.layout == Layout::kDetect) s.nkpt = 0;
+    if (s.layout == Layout::kRaw && !s.outputs.empty() &&
+        s.outputs.size() != s.strides.size() * (s.nkpt ? 3u : 2u))
+      throw fail("outputs", "expected " + std::to_string(s.strides.size() * (s.nkpt ? 3 : 2)) + " names");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  return s;
+}
+
+}  // namespace yolotag::yolov8

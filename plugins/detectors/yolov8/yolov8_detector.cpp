@@ -1,0 +1,298 @@
+// The `yolov8` detector: a YOLOv8 ONNX model run through OpenCV DNN on the CPU finds the
+// markers at reduced resolution (letterboxed input); optionally each found marker's code is
+// then read at full resolution in its region (libapriltag on a crop: the hybrid design), which
+// gives the id and precise corners where it decodes, the network's class and keypoints where
+// it does not.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "corner_refine.hpp"
+#include "decode.hpp"
+#include "model_spec.hpp"
+#include "region_decoder.hpp"
+#include "yolotag/detector.hpp"
+#include "yolotag/errors.hpp"
+#include "yolotag/plugin.hpp"
+
+namespace {
+
+using namespace yolotag;
+namespace yv = yolotag::yolov8;
+
+class Yolov8Detector final : public Detector {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_path("model").existing().describe(
+        "ONNX model: our raw-head export (train/export.py, with its sidecar MODEL.yaml) or an ultralytics "
+        "detect/pose export");
+    s.add("metadata", ParamType::kPath).optional().existing().describe(
+        "sidecar YAML of the model (default: MODEL.yaml beside MODEL.onnx when it exists)");
+    s.add_enum("layout", {"auto", "raw", "detect", "pose"}, "auto")
+        .describe("output layout: raw (per-level head outputs, decoded here), detect ([1, 4+nc, N]), pose "
+                  "([1, 4+nc+12, N]); auto: the sidecar's, else from the output count and shape");
+    s.add("input_size", ParamType::kIntList).optional().size(2).range(32, 4096).describe(
+        "network input [width, height], multiples of 32 (default: the sidecar's)");
+    s.add_double("confidence", 0.5).range(0.001, 0.999).describe("minimum class score of a detection");
+    s.add_double("nms_iou", 0.5).range(0.05, 0.95).describe("class-aware NMS: IoU above which the weaker box goes");
+    s.add_double("duplicate_iou", 0.6).range(0.05, 1.0).describe(
+        "after decoding, one detection per marker: of two boxes overlapping by more than this IoU (any class) "
+        "the decoded, else the stronger, stays (1 = off)");
+    s.add_int("max_detections", 64).range(1, 1000).describe("at most this many detections per frame");
+    s.add("ids", ParamType::kIntList).optional().describe(
+        "marker id of each class index (default: the sidecar's ids, else class index + id_offset)");
+    s.add_int("id_offset", 0).describe("id = class index + this, when neither ids nor the sidecar give ids");
+    s.add_enum("corners", {"auto", "keypoints", "box"}, "auto")
+        .describe("where the corners come from when a marker is not decoded: the model's keypoints, or the "
+                  "box's corners (the paper's prototype); auto: keypoints when the model has them");
+    s.add_bool("refine", true).describe(
+        "refine undecoded markers' corners at full resolution (edges of the black square, sub-pixel)");
+    s.add_bool("decode", true).describe(
+        "read each marker's code at full resolution in its region (libapriltag on a crop): id and corners "
+        "from the code where it decodes");
+    s.add_enum("family", yv::RegionDecoder::families(), "tag36h11").describe("tag family for decode");
+    s.add_double("decode_margin", 0.3).range(0, 2).describe("the crop is the box grown by this fraction per side");
+    s.add_double("decode_min_side", 40.0).range(8, 400).describe(
+        "crops of markers smaller than this (px) are upscaled to it before decoding");
+    s.add_int("decode_max_hamming", 1).range(0, 3).describe("bit errors accepted by the decoder");
+    s.add_double("fallback_confidence", 0.5).range(0, 1).describe(
+        "an undecoded marker is kept with the network's class when its score is at least this "
+        "(1 = decoded markers only)");
+    s.add_bool("keep_unknown_ids", false).describe(
+        "keep decoded markers whose id is none of the model's classes (default: drop them)");
+    s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
+    return s;
+  }
+
+  void configure(const Params& p, const StageContext& ctx) override {
+    const std::filesystem::path model = p.get_path("model");
+    std::filesystem::path meta = p.has("metadata") ? p.get_path("metadata") : yv::sidecar_path(model);
+    if (!meta.empty()) {
+      try {
+        spec_ = yv::load_model_spec(meta);
+      } catch (const std::exception& e) {
+        throw ConfigError("metadata", e.what());
+      }
+    }
+    try {
+      net_ = cv::dnn::readNetFromONNX(model.string());
+    } catch (const cv::Exception& e) {
+      throw ConfigError("model", "OpenCV cannot load " + model.string() + ": " + e.what());
+    }
+    net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+    threads_ = static_cast<int>(p.get_int("threads"));
+    cv::setNumThreads(threads_);
+    out_names_ = net_.getUnconnectedOutLayersNames();
+
+    const std::string layout = p.get_string("layout");
+    if (layout == "raw") spec_.layout = yv::Layout::kRaw;
+    if (layout == "detect") spec_.layout = yv::Layout::kDetect, spec_.nkpt = 0;
+    if (layout == "pose") spec_.layout = yv::Layout::kPose, spec_.nkpt = 4;
+    if (p.has("ids")) {
+      spec_.ids.clear();
+      for (auto v : p.get_int_list("ids")) spec_.ids.push_back(static_cast<int>(v));
+      if (spec_.nc == 0) spec_.nc = static_cast<int>(spec_.ids.size());
+      if (static_cast<int>(spec_.ids.size()) != spec_.nc)
+        throw ConfigError("ids", std::to_string(spec_.ids.size()) + " ids for a model of " + std::to_string(spec_.nc) +
+                                     " classes");
+    }
+    if (meta.empty() && layout == "auto") {
+      // No sidecar: one output is ultralytics' decoded layout; several are raw heads.
+      spec_.layout = out_names_.size() == 1 ? yv::Layout::kDetect : yv::Layout::kRaw;
+      if (spec_.layout == yv::Layout::kRaw)
+        throw ConfigError("metadata", "a raw-head model needs its sidecar YAML (nc, reg_max, strides): none beside " +
+                                          model.string());
+    }
+    if (p.has("input_size")) {
+      const auto v = p.get_int_list("input_size");
+      spec_.input_width = static_cast<int>(v[0]);
+      spec_.input_height = static_cast<int>(v[1]);
+    }
+    if (spec_.input_width <= 0 || spec_.input_height <= 0)
+      throw ConfigError("input_size", "unknown: give input_size: [width, height] (the model has no sidecar)");
+    if (spec_.input_width % 32 || spec_.input_height % 32)
+      throw ConfigError("input_size", "[" + std::to_string(spec_.input_width) + ", " +
+                                          std::to_string(spec_.input_height) + "] must be multiples of 32");
+    if (spec_.layout == yv::Layout::kRaw) {
+      // Outputs by name (box8 cls8 kpt8 ...), in the order the decoder wants.
+      if (spec_.outputs.empty()) spec_.outputs = out_names_;
+      for (const auto& name : spec_.outputs)
+        if (std::find(out_names_.begin(), out_names_.end(), name) == out_names_.end())
+          throw ConfigError("model", "the model has no output '" + name + "' that its sidecar names");
+      out_names_ = spec_.outputs;
+    } else if (out_names_.size() != 1) {
+      throw ConfigError("layout", std::string(yv::to_string(spec_.layout)) + " layout needs a model with one output, "
+                                      "this one has " + std::to_string(out_names_.size()));
+    }
+
+    confidence_ = static_cast<float>(p.get_double("confidence"));
+    nms_iou_ = static_cast<float>(p.get_double("nms_iou"));
+    duplicate_iou_ = static_cast<float>(p.get_double("duplicate_iou"));
+    max_det_ = static_cast<std::size_t>(p.get_int("max_detections"));
+    id_offset_ = static_cast<int>(p.get_int("id_offset"));
+    const std::string corners = p.get_string("corners");
+    use_kpts_ = corners == "keypoints" || (corners == "auto" && spec_.nkpt == 4);
+    if (corners == "keypoints" && spec_.nkpt != 4)
+      throw ConfigError("corners", "keypoints requested but the model has no corner keypoints");
+    refine_ = p.get_bool("refine");
+    fallback_ = p.get_double("fallback_confidence");
+    keep_unknown_ = p.get_bool("keep_unknown_ids");
+    decode_margin_ = p.get_double("decode_margin");
+    decode_min_side_ = p.get_double("decode_min_side");
+    decoder_.reset();
+    if (p.get_bool("decode")) {
+      try {
+        decoder_ = std::make_unique<yv::RegionDecoder>(p.get_string("family"),
+                                                       static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
+      } catch (const std::exception& e) {
+        throw ConfigError("family", e.what());
+      }
+    }
+    if (spec_.nc <= 0 && spec_.layout != yv::Layout::kRaw) {
+      throw ConfigError("ids", "the number of classes is unknown: give ids (one per class) or a sidecar");
+    }
+    stage_ = ctx.stage;
+    // One warm-up inference: OpenCV allocates its buffers on the first forward.
+    cv::Mat warm(spec_.input_height, spec_.input_width, CV_8UC3, cv::Scalar::all(spec_.pad_value));
+    Frame f;
+    f.image = warm;
+    (void)run_network(f.image);
+  }
+
+  std::vector<Detection> detect(const Frame& frame) override {
+    if (frame.image.empty()) return {};
+    cv::Mat bgr;
+    if (frame.image.type() == CV_8UC3) bgr = frame.image;
+    else if (frame.image.type() == CV_8UC1) cv::cvtColor(frame.image, bgr, cv::COLOR_GRAY2BGR);
+    else throw StageError(stage_, "yolov8 expects CV_8UC3 BGR or CV_8UC1 images");
+    const yv::Letterbox lb = yv::letterbox_params(bgr.cols, bgr.rows, spec_.input_width, spec_.input_height);
+    std::vector<yv::Candidate> cands;
+    try {
+      cands = decode_outputs(run_network(yv::letterbox(bgr, lb, spec_.pad_value)));
+    } catch (const std::exception& e) {
+      throw StageError(stage_, std::string("inference failed: ") + e.what());
+    }
+    cands = yv::nms(std::move(cands), nms_iou_, true, max_det_ * 2);
+    cv::Mat grey;
+    if (decoder_ || refine_) {
+      if (frame.image.type() == CV_8UC1) grey = frame.image;
+      else cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+    }
+
+    struct Item {
+      Detection det;
+      bool decoded = false;
+    };
+    std::vector<Item> items;
+    for (yv::Candidate& c : cands) {
+      yv::to_image(&c, lb);
+      Item it;
+      Detection& d = it.det;
+      d.detector = "yolov8";
+      d.confidence = c.score;
+      d.box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
+      d.id = class_to_id(c.cls);
+      if (decoder_) {
+        if (auto m = decoder_->decode(grey, d.box, decode_margin_, decode_min_side_)) {
+          if (!keep_unknown_ && !known_id(m->id)) continue;
+          d.id = m->id;
+          d.corners = m->corners;
+          d.box = box_of(d.corners);
+          it.decoded = true;
+        }
+      }
+      if (!it.decoded) {
+        if (decoder_ && c.score < fallback_) continue;
+        if (use_kpts_ && c.has_kpts) {
+          for (int k = 0; k < 4; ++k) d.corners[k] = cv::Point2d(c.kpts[k].x, c.kpts[k].y);
+        } else {
+          const cv::Rect2d& b = d.box;
+          d.corners = {cv::Point2d(b.x, b.y), cv::Point2d(b.x + b.width, b.y),
+                       cv::Point2d(b.x + b.width, b.y + b.height), cv::Point2d(b.x, b.y + b.height)};
+        }
+        if (refine_) yv::refine_corners(grey, &d.corners);
+      }
+      items.push_back(std::move(it));
+    }
+    // One detection per marker: decoded before undecoded, then by score.
+    std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+      if (a.decoded != b.decoded) return a.decoded;
+      return a.det.confidence > b.det.confidence;
+    });
+    std::vector<Detection> out;
+    std::vector<const Item*> kept;
+    for (const Item& it : items) {
+      bool dup = false;
+      for (const Item* k : kept) {
+        const cv::Rect2d& a = k->det.box;
+        const cv::Rect2d& b = it.det.box;
+        const double inter = (a & b).area(), uni = a.area() + b.area() - inter;
+        if (uni > 0 && inter / uni > duplicate_iou_) {
+          dup = true;
+          break;
+        }
+      }
+      if (dup) continue;
+      kept.push_back(&it);
+      if (kept.size() >= max_det_) break;
+    }
+    for (const Item* k : kept) out.push_back(k->det);
+    return out;
+  }
+
+ private:
+  static cv::Rect2d box_of(const std::array<cv::Point2d, 4>& c) {
+    double x0 = c[0].x, y0 = c[0].y, x1 = x0, y1 = y0;
+    for (const auto& q : c) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    return cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
+  }
+
+  std::vector<cv::Mat> run_network(const cv::Mat& input) {
+    cv::Mat blob = cv::dnn::blobFromImage(input, 1.0 / 255.0, cv::Size(), cv::Scalar(), false, false, CV_32F);
+    net_.setInput(blob);
+    std::vector<cv::Mat> outs;
+    net_.forward(outs, out_names_);
+    return outs;
+  }
+
+  std::vector<yv::Candidate> decode_outputs(const std::vector<cv::Mat>& outs) const {
+    if (spec_.layout == yv::Layout::kRaw) return yv::decode_raw(outs, spec_, confidence_);
+    const int nkpt = spec_.layout == yv::Layout::kPose ? 4 : 0;
+    return yv::decode_ultralytics(outs.at(0), spec_.nc, nkpt, confidence_);
+  }
+
+  int class_to_id(int cls) const {
+    if (!spec_.ids.empty()) return spec_.ids.at(static_cast<std::size_t>(cls));
+    return cls + id_offset_;
+  }
+  bool known_id(int id) const {
+    if (!spec_.ids.empty()) return std::find(spec_.ids.begin(), spec_.ids.end(), id) != spec_.ids.end();
+    return id >= id_offset_ && id < id_offset_ + spec_.nc;
+  }
+
+  yv::ModelSpec spec_;
+  cv::dnn::Net net_;
+  std::vector<std::string> out_names_;
+  std::unique_ptr<yv::RegionDecoder> decoder_;
+  std::string stage_;
+  float confidence_ = 0.5f, nms_iou_ = 0.5f, duplicate_iou_ = 0.6f;
+  std::size_t max_det_ = 64;
+  int id_offset_ = 0, threads_ = 2;
+  bool use_kpts_ = true, refine_ = true, keep_unknown_ = false;
+  double fallback_ = 0.5, decode_margin_ = 0.3, decode_min_side_ = 40.0;
+};
+
+}  // namespace
+
+YOLOTAG_PLUGIN(Yolov8Detector, "yolov8", yolotag::PluginKind::kDetector, "1.0.0",
+               "YOLOv8 ONNX marker detector (OpenCV DNN, CPU), with optional full-resolution decoding in each region",
+               yolotag::kNeedsNothing)

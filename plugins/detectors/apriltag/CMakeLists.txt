@@ -1,0 +1,22 @@
+find_package(apriltag 3.3 REQUIRED CONFIG)
+
+# Family table and corner conversion: shared by the plugin, the test renderer and the benchmark.
+add_library(yolotag_apriltag_core STATIC src/families.cpp src/corner_convention.cpp)
+target_include_directories(yolotag_apriltag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(yolotag_apriltag_core PUBLIC apriltag::apriltag opencv_core)
+target_compile_options(yolotag_apriltag_core PRIVATE -Wall -Wextra)
+
+yolotag_add_plugin(apriltag detector SOURCES src/apriltag_detector.cpp LIBRARIES yolotag_apriltag_core opencv_imgproc)
+target_compile_options(yolotag_detector_apriltag PRIVATE -Wall -Wextra)
+
+# An exact supersampling renderer of tags at known poses, for tests and benchmarks (other
+# plugins' tests use it too: the solvers check poses from rendered images).
+add_library(yolotag_tag_render STATIC render/tag_renderer.cpp)
+target_include_directories(yolotag_tag_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render)
+target_link_libraries(yolotag_tag_render PUBLIC yolotag yolotag_apriltag_core apriltag::apriltag-utils opencv_imgproc opencv_calib3d)
+target_compile_options(yolotag_tag_render PRIVATE -Wall -Wextra)
+
+if(YOLOTAG_BUILD_TESTS)
+  yolotag_add_plugin_test(test_apriltag_detector SOURCES tests/test_apriltag_detector.cpp
+                          LIBRARIES yolotag_tag_render)
+endif()

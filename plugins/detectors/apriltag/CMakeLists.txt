@@ -20,3 +20,13 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_apriltag_detector SOURCES tests/test_apriltag_detector.cpp
                           LIBRARIES yolotag_tag_render)
 endif()
+
+if(YOLOTAG_BUILD_TESTS)
+  # Benchmark program (not a test): the whole pipeline beside a bare libapriltag loop.
+  add_executable(bench_apriltag_pipeline bench/bench_apriltag_pipeline.cpp)
+  target_link_libraries(bench_apriltag_pipeline PRIVATE yolotag yolotag_tag_render opencv_imgcodecs)
+  target_compile_definitions(bench_apriltag_pipeline PRIVATE
+    YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" YOLOTAG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(bench_apriltag_pipeline yolotag_detector_apriltag yolotag_solver_epnp yolotag_sink_csv
+                   yolotag_source_camera)
+endif()

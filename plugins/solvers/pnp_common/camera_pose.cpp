@@ -1,5 +1,7 @@
 #include "camera_pose.hpp"
 
+#include "projection.hpp"
+
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
@@ -44,10 +46,9 @@ std::vector<double> residuals(const CameraPose& pose, const std::vector<cv::Poin
 double rms_error(const CameraPose& pose, const std::vector<cv::Point3d>& world,
                  const std::vector<cv::Point2d>& pixels, const CameraModel& camera) {
   if (world.empty()) return 0.0;
-  const auto r = residuals(pose, world, pixels, camera);
-  double s = 0.0;
-  for (double v : r) s += v * v;
-  return std::sqrt(s / static_cast<double>(world.size()));
+  Eigen::VectorXd r;
+  project_residuals(pose, world, pixels, camera, &r);
+  return std::sqrt(r.squaredNorm() / static_cast<double>(world.size()));
 }
 
 bool all_in_front(const CameraPose& pose, const std::vector<cv::Point3d>& world) {

@@ -137,19 +137,25 @@ PoseEstimate PnpSolver::solve(double t, const std::vector<Detection>& detections
   std::vector<int> markers(corr.markers.size());
   for (std::size_t i = 0; i < markers.size(); ++i) markers[i] = static_cast<int>(i);
 
-  if (options_.reject_outliers && corr.markers.size() >= 2) {
-    // Hypotheses: each marker alone (both IPPE solutions) and the method over all markers.
+  Result r = solve_markers(corr, markers, t);
+  bool all_agree = r.ok;
+  if (r.ok && options_.reject_outliers && corr.markers.size() >= 2) {
+    for (double e : marker_errors(r.pose, corr, *camera_)) all_agree = all_agree && e < options_.inlier_px;
+  }
+  if (!all_agree && options_.reject_outliers && corr.markers.size() >= 2) {
+    // Some marker disagrees with the solve over all of them. Hypotheses: each marker alone
+    // (both IPPE solutions) and that solve.
     std::vector<CameraPose> hypotheses;
     for (int i : markers) {
       for (const CameraPose& p : solve_method(Method::kIppe, points_of(corr, {i}))) hypotheses.push_back(p);
     }
-    const Result all = solve_markers(corr, markers, t);
-    if (all.ok) hypotheses.push_back(all.pose);
+    if (r.ok) hypotheses.push_back(r.pose);
     std::vector<int> inliers = find_consensus(corr, hypotheses, *camera_, options_.inlier_px);
     if (inliers.empty()) return PoseEstimate::invalid(t, "no marker agrees with any pose hypothesis");
     // One local optimisation: solve on the consensus, then re-classify every marker with that
     // better pose (a single marker's pose may be too coarse to accept the others).
-    const Result refined = solve_markers(corr, inliers, t);
+    const std::vector<int> consensus = inliers;
+    const Result refined = solve_markers(corr, consensus, t);
     if (refined.ok) {
       const auto errors = marker_errors(refined.pose, corr, *camera_);
       std::vector<int> again;
@@ -158,13 +164,13 @@ PoseEstimate PnpSolver::solve(double t, const std::vector<Detection>& detections
       }
       if (again.size() >= inliers.size()) inliers = again;
     }
+    r = (inliers == consensus && refined.ok) ? refined : solve_markers(corr, inliers, t);
     markers = inliers;
   }
   if (static_cast<int>(markers.size()) < options_.min_markers) {
     return PoseEstimate::invalid(t, std::to_string(markers.size()) + " consistent markers < min_markers " +
                                         std::to_string(options_.min_markers));
   }
-  const Result r = solve_markers(corr, markers, t);
   if (!r.ok) return PoseEstimate::invalid(t, "solve failed (degenerate corners)");
 
   PoseEstimate out;

@@ -1,5 +1,7 @@
 #include "pose_candidates.hpp"
 
+#include "projection.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
@@ -35,25 +37,22 @@ CameraPose refine_lm(const CameraPose& start, const PointSet& points, const Came
   // pose centimetres to decimetres from the minimum.
   const std::size_t n = points.world.size();
   if (n < 3) return start;
-  const cv::Mat k(camera.K());
-  const cv::Mat dist = camera.distortion_mat();
+  // Residuals by the fast projection; the Jacobian by central differences (1e-7 rad or m),
+  // which costs 12 projections of a few dozen points: a few microseconds.
   auto evaluate = [&](const CameraPose& p, Eigen::VectorXd* r, Eigen::MatrixXd* j) {
-    std::vector<cv::Point2d> proj;
-    cv::Mat jac;
-    if (j) {
-      cv::projectPoints(points.world, p.rvec, p.tvec, k, dist, proj, jac);
-    } else {
-      cv::projectPoints(points.world, p.rvec, p.tvec, k, dist, proj);
-    }
-    r->resize(static_cast<Eigen::Index>(2 * n));
-    for (std::size_t i = 0; i < n; ++i) {
-      (*r)(static_cast<Eigen::Index>(2 * i)) = proj[i].x - points.pixels[i].x;
-      (*r)(static_cast<Eigen::Index>(2 * i + 1)) = proj[i].y - points.pixels[i].y;
-    }
+    project_residuals(p, points.world, points.pixels, camera, r);
     if (j) {
       j->resize(static_cast<Eigen::Index>(2 * n), 6);
-      for (int row = 0; row < static_cast<int>(2 * n); ++row)
-        for (int col = 0; col < 6; ++col) (*j)(row, col) = jac.at<double>(row, col);
+      Eigen::VectorXd plus, minus;
+      const double h = 1e-7;
+      for (int k = 0; k < 6; ++k) {
+        CameraPose a = p, b = p;
+        (k < 3 ? a.rvec[k] : a.tvec[k - 3]) += h;
+        (k < 3 ? b.rvec[k] : b.tvec[k - 3]) -= h;
+        project_residuals(a, points.world, points.pixels, camera, &plus);
+        project_residuals(b, points.world, points.pixels, camera, &minus);
+        j->col(k) = (plus - minus) / (2 * h);
+      }
     }
     return r->squaredNorm();
   };
@@ -82,7 +81,9 @@ CameraPose refine_lm(const CameraPose& start, const PointSet& points, const Came
       Eigen::VectorXd rq;
       const double cq = evaluate(q, &rq, nullptr);
       if (cq < cost) {
-        const bool converged = (cost - cq) <= 1e-14 * cost || step.norm() < 1e-12;
+        // Converged: the cost no longer moves (relative 1e-12) or the step is below 1e-10 (rad,
+        // m), far under any pose precision that matters.
+        const bool converged = (cost - cq) <= 1e-12 * cost || step.norm() < 1e-10;
         p = q;
         cost = evaluate(p, &r, &j);
         lambda = std::max(lambda / 3, 1e-12);

@@ -1,0 +1,17 @@
+# The classic path on the simulated spiral eight (minimum-snap figure eight): libapriltag finds the
+# markers, EPnP over all markers, no filter (raw solver output).
+# Variants: sim_apriltag_spiral_eight.yaml (epnp + butterworth), _ippe (ippe + butterworth),
+# _none (epnp, no filter).
+#   yolotag-run pipelines/sim_apriltag_spiral_eight_none.yaml
+#   yolotag-run pipelines/sim_apriltag_spiral_eight_none.yaml --set source.seed=3 --set source.preset=hard
+camera:
+  calibration: config/bebop2_camera.yaml
+  mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
+map: config/lab_wall_map.yaml
+source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0}
+detector: {plugin: apriltag, family: tag36h11, decimate: 2, threads: 2}
+solver:   {plugin: epnp}
+filter:   {plugin: none}
+sinks:
+  - {plugin: csv, path: ../out/sim_apriltag_spiral_eight_none/poses.csv, detections_path: ../out/sim_apriltag_spiral_eight_none/detections.csv,
+     gt_markers_path: ../out/sim_apriltag_spiral_eight_none/gt_markers.csv}

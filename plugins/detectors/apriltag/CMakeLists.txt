@@ -1,4 +1,9 @@
-find_package(apriltag 3.3 REQUIRED CONFIG)
+if(NOT TARGET apriltag::apriltag)
+  find_package(apriltag 3.3 REQUIRED CONFIG)
+  # Global, so that other folders' find_package(apriltag) (the sim's) finds the whole export
+  # set defined instead of failing on "some (but not all) targets ... already defined".
+  set_target_properties(apriltag::apriltag apriltag::apriltag-utils PROPERTIES IMPORTED_GLOBAL TRUE)
+endif()
 
 # Family table and corner conversion: shared by the plugin, the test renderer and the benchmark.
 add_library(yolotag_apriltag_core STATIC src/families.cpp src/corner_convention.cpp)

@@ -1,9 +1,10 @@
 #include "covariance.hpp"
 
+#include "projection.hpp"
+
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <opencv2/calib3d.hpp>
 
 #include "yolotag/geometry.hpp"
 
@@ -32,19 +33,18 @@ std::optional<Eigen::Matrix<double, 6, 6>> body_covariance(const CameraPose& pos
                                                            double pixel_sigma) {
   const std::size_t n = points.world.size();
   if (n < 3) return std::nullopt;
-  std::vector<cv::Point2d> projected;
-  cv::Mat jacobian;
-  cv::projectPoints(points.world, pose.rvec, pose.tvec, cv::Mat(camera.K()), camera.distortion_mat(), projected,
-                    jacobian);
-  Eigen::MatrixXd j(2 * n, 6);
-  double rss = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 6; ++k) {
-      j(2 * i, k) = jacobian.at<double>(static_cast<int>(2 * i), k);
-      j(2 * i + 1, k) = jacobian.at<double>(static_cast<int>(2 * i + 1), k);
-    }
-    const double dx = projected[i].x - points.pixels[i].x, dy = projected[i].y - points.pixels[i].y;
-    rss += dx * dx + dy * dy;
+  // Jacobian of the residuals by central differences on the fast projection (as in the LM).
+  Eigen::VectorXd r, plus, minus;
+  project_residuals(pose, points.world, points.pixels, camera, &r);
+  const double rss = r.squaredNorm();
+  Eigen::MatrixXd j(static_cast<Eigen::Index>(2 * n), 6);
+  for (int k = 0; k < 6; ++k) {
+    CameraPose a = pose, b = pose;
+    (k < 3 ? a.rvec[k] : a.tvec[k - 3]) += 1e-7;
+    (k < 3 ? b.rvec[k] : b.tvec[k - 3]) -= 1e-7;
+    project_residuals(a, points.world, points.pixels, camera, &plus);
+    project_residuals(b, points.world, points.pixels, camera, &minus);
+    j.col(k) = (plus - minus) / 2e-7;
   }
   const double dof = static_cast<double>(2 * n) - 6.0;
   const double s2 = std::max(dof > 0 ? rss / dof : 0.0, pixel_sigma * pixel_sigma);

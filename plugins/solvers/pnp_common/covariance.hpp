@@ -1,6 +1,6 @@
 #pragma once
 // Covariance of the body pose (x, y, z, roll, pitch, yaw) from the Jacobian of the pixel
-// residuals: Cov(camera pose) = s^2 (J^T J)^-1 with s^2 the residual variance per coordinate
+// residuals (central differences through the camera model): Cov(camera pose) = s^2 (J^T J)^-1 with s^2 the residual variance per coordinate
 // (RSS / (2N - 6)), floored at pixel_sigma^2 so that a lucky fit of four corners is not taken
 // for certainty; then propagated to the body pose through the numeric Jacobian of the map
 // (rvec, tvec) -> (x, y, z, roll, pitch, yaw) of world_from_body.

@@ -75,29 +75,40 @@ PnpSolver::PnpSolver(SolverOptions options, const StageContext& context)
   if (!map_) throw ConfigError("map", "the solver needs the pipeline's map: (marker poses)");
 }
 
+namespace {
+
+// Two poses closer than 0.5 deg and 1 cm are the same minimum for our purposes.
+bool same_minimum(const CameraPose& p, const CameraPose& q) {
+  const Eigen::Isometry3d a = p.camera_from_world(), b = q.camera_from_world();
+  return rotation_distance(a.linear(), b.linear()) < 0.5 * M_PI / 180 &&
+         (a.inverse().translation() - b.inverse().translation()).norm() < 0.01;
+}
+
+}  // namespace
+
 Candidate PnpSolver::choose(std::vector<Candidate> c, double t) const {
   std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) { return a.rms_px < b.rms_px; });
-  // Starts that converged to the same pose are one candidate.
+  // Starts that converged to the same minimum are one candidate (the lower error kept).
   std::vector<Candidate> distinct;
   for (const Candidate& k : c) {
-    const bool seen = std::any_of(distinct.begin(), distinct.end(), [&](const Candidate& d) {
-      return cv::norm(d.pose.rvec - k.pose.rvec) < 1e-6 && cv::norm(d.pose.tvec - k.pose.tvec) < 1e-6;
-    });
+    const bool seen = std::any_of(distinct.begin(), distinct.end(),
+                                  [&](const Candidate& d) { return same_minimum(d.pose, k.pose); });
     if (!seen) distinct.push_back(k);
   }
-  c = std::move(distinct);
-  if (c.size() == 1) return c.front();
-  const bool ambiguous = c[1].rms_px < options_.ambiguity_ratio * std::max(c[0].rms_px, options_.pixel_sigma);
-  if (!ambiguous) return c.front();
-  if (previous_ && t - previous_t_ <= options_.max_prev_age_s) {
-    const Eigen::Isometry3d prev = previous_->camera_from_world().inverse();
-    auto distance = [&](const Candidate& k) {
-      const Eigen::Isometry3d w = k.pose.camera_from_world().inverse();
-      return rotation_distance(prev.linear(), w.linear()) + (prev.translation() - w.translation()).norm();
-    };
-    return distance(c[0]) <= distance(c[1]) ? c[0] : c[1];
+  // The alternatives: every minimum whose error is within the ambiguity ratio of the best.
+  const double limit = options_.ambiguity_ratio * std::max(distinct.front().rms_px, options_.pixel_sigma);
+  std::vector<Candidate> alternatives;
+  for (const Candidate& k : distinct) {
+    if (k.rms_px < limit) alternatives.push_back(k);
   }
-  return c.front();
+  if (alternatives.size() <= 1 || !previous_ || t - previous_t_ > options_.max_prev_age_s) return distinct.front();
+  const Eigen::Isometry3d prev = previous_->camera_from_world().inverse();
+  auto distance = [&](const Candidate& k) {
+    const Eigen::Isometry3d w = k.pose.camera_from_world().inverse();
+    return rotation_distance(prev.linear(), w.linear()) + (prev.translation() - w.translation()).norm();
+  };
+  return *std::min_element(alternatives.begin(), alternatives.end(),
+                           [&](const Candidate& a, const Candidate& b) { return distance(a) < distance(b); });
 }
 
 PnpSolver::Result PnpSolver::solve_markers(const Correspondences& corr, const std::vector<int>& markers, double t) {
@@ -115,8 +126,13 @@ PnpSolver::Result PnpSolver::solve_markers(const Correspondences& corr, const st
     // EPnP is weak on coplanar points (one marker, one wall): IPPE's solutions start too.
     for (const CameraPose& p : solve_method(Method::kIppe, pts)) starts.push_back(p);
   }
+  // A start within 0.5 deg and 1 cm of a minimum already found would only find it again.
   std::vector<Candidate> candidates;
   for (const CameraPose& p : starts) {
+    if (options_.refine && std::any_of(candidates.begin(), candidates.end(),
+                                       [&](const Candidate& k) { return same_minimum(p, k.pose); })) {
+      continue;
+    }
     Candidate c{options_.refine ? refine_lm(p, pts, *camera_) : p, 0.0};
     if (!all_in_front(c.pose, pts.world)) continue;
     c.rms_px = rms_error(c.pose, pts.world, pts.pixels, *camera_);

@@ -37,21 +37,20 @@ CameraPose refine_lm(const CameraPose& start, const PointSet& points, const Came
   // pose centimetres to decimetres from the minimum.
   const std::size_t n = points.world.size();
   if (n < 3) return start;
-  // Residuals by the fast projection; the Jacobian by central differences (1e-7 rad or m),
-  // which costs 12 projections of a few dozen points: a few microseconds.
+  // Residuals by the fast projection; the Jacobian by forward differences (1e-6 rad or m):
+  // 7 projections of a few dozen points. LM needs only an approximate Jacobian: where it stops
+  // is set by the residuals, which are exact.
   auto evaluate = [&](const CameraPose& p, Eigen::VectorXd* r, Eigen::MatrixXd* j) {
     project_residuals(p, points.world, points.pixels, camera, r);
     if (j) {
       j->resize(static_cast<Eigen::Index>(2 * n), 6);
-      Eigen::VectorXd plus, minus;
-      const double h = 1e-7;
+      Eigen::VectorXd shifted;
+      const double h = 1e-6;
       for (int k = 0; k < 6; ++k) {
-        CameraPose a = p, b = p;
+        CameraPose a = p;
         (k < 3 ? a.rvec[k] : a.tvec[k - 3]) += h;
-        (k < 3 ? b.rvec[k] : b.tvec[k - 3]) -= h;
-        project_residuals(a, points.world, points.pixels, camera, &plus);
-        project_residuals(b, points.world, points.pixels, camera, &minus);
-        j->col(k) = (plus - minus) / (2 * h);
+        project_residuals(a, points.world, points.pixels, camera, &shifted);
+        j->col(k) = (shifted - *r) / h;
       }
     }
     return r->squaredNorm();

@@ -308,8 +308,8 @@ TEST_P(Solvers, PlanarAmbiguityResolvedByErrorThenThePreviousPose) {
             << error_only.wrong << ", with the previous pose " << previous.wrong << "\n";
   EXPECT_GE(error_only.ambiguous, 10) << "the scene must be ambiguous for this test to mean anything";
   EXPECT_GE(error_only.wrong, 5);
-  // The previous pose settles nearly all of them (a rare frame has both twins equally far).
-  EXPECT_LE(previous.wrong * 5, error_only.wrong);
+  // The previous pose settles them (a rare frame may have both twins equally far from it).
+  EXPECT_LE(previous.wrong, 1);
 }
 
 TEST(IppeSolver, NonCoplanarMarkersFallBackToEpnp) {

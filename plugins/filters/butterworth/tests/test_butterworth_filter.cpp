@@ -259,10 +259,6 @@ TEST(ButterworthFilter, ExplicitCoefficientsInBothForms) {
 }
 
 TEST(ButterworthFilter, BadParametersAreConfigErrors) {
-  // Keeps the plugin library loaded while the failing harnesses unwind: a ConfigError thrown
-  // from the plugin's configure() carries a destructor emitted in the plugin, and the failing
-  // harness unloads its library before the catch block ends (SDK issue reported to the lead).
-  PluginHarness keep_loaded("plugin: butterworth", PluginKind::kFilter);
   auto fails = [](const std::string& yaml, const std::string& needle) {
     try {
       PluginHarness h(yaml, PluginKind::kFilter);

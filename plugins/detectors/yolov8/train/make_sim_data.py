@@ -74,7 +74,7 @@ def flight_args(rng, split, k, tmpdir, frames):
         else:
             s.append(f"source.yaw_deg={round(rng.uniform(75, 105), 1)}")
         lap = LAP_S[traj] * (0.4 / speed) * (sx + sy) / 6.6
-    fps = max(0.5, min(30.0, frames / lap))
+    fps = max(1.0, min(30.0, frames / lap))  # the sim accepts 1..1000
     s.append(f"source.fps={round(fps, 3)}")
     return f"{preset}_{traj}_s{seed}", s
 

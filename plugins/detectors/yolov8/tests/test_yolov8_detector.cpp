@@ -1,0 +1,144 @@
+// The shipped model through the plugin, loaded the way a pipeline loads it, on fixed rendered
+// frames (tests/data/frames: sim source, clean, paper and hard presets, seeds the training
+// never saw): every fully visible marker is found with its id and its corners, nothing else.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "frames.hpp"
+#include "yolotag/errors.hpp"
+#include "yolotag/testkit.hpp"
+
+using namespace yolov8_test;
+using yolotag::PluginKind;
+using yolotag::testkit::PluginHarness;
+
+namespace {
+
+const std::string kModel = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/models/yolotag_n.onnx";
+
+struct Tally {
+  int gt = 0, right = 0, any_id = 0, false_pos = 0;
+  double corner_err_sum = 0;
+  double worst_corner_err = 0;
+};
+
+// Scores one frame: a detection is right when it overlaps a labelled marker (IoU >= 0.5) and
+// has its id. Markers cut by the image edge are not required, and detections of them (or of
+// markers too little visible to be labelled, near the edges) are not counted against.
+void score(const TestFrame& f, const std::vector<yolotag::Detection>& dets, Tally* t) {
+  std::vector<bool> used(f.markers.size(), false);
+  for (const GtMarker& m : f.markers) t->gt += m.all_visible ? 1 : 0;
+  for (const auto& d : dets) {
+    int best = -1;
+    double best_iou = 0.5;
+    for (std::size_t i = 0; i < f.markers.size(); ++i) {
+      const cv::Rect2d g = box_of(f.markers[i].corners);
+      const double inter = (g & d.box).area(), uni = g.area() + d.box.area() - inter;
+      if (uni > 0 && inter / uni >= best_iou) best_iou = inter / uni, best = static_cast<int>(i);
+    }
+    const cv::Rect2d inside(3, 3, f.image.cols - 6, f.image.rows - 6);
+    const bool at_edge = (d.box & inside).area() < d.box.area();
+    if (best < 0) {
+      if (!at_edge) ++t->false_pos;
+      continue;
+    }
+    const GtMarker& m = f.markers[best];
+    if (!m.all_visible) continue;
+    ++t->any_id;
+    if (d.id != m.cls + 1 || used[best]) {
+      ++t->false_pos;
+      continue;
+    }
+    used[best] = true;
+    ++t->right;
+    const double e = mean_corner_error(d.corners, m.corners);
+    t->corner_err_sum += e;
+    t->worst_corner_err = std::max(t->worst_corner_err, e);
+  }
+}
+
+Tally run(const std::string& yaml, const std::string& prefix) {
+  PluginHarness h(yaml, PluginKind::kDetector);
+  Tally t;
+  for (const TestFrame& f : load_frames(prefix)) {
+    yolotag::Frame frame;
+    frame.image = f.image;
+    const auto dets = h.detect(frame);
+    for (const auto& d : dets) {
+      EXPECT_EQ(d.detector, "yolov8");
+      EXPECT_GE(d.confidence, 0.0);
+      EXPECT_LE(d.confidence, 1.0);
+    }
+    score(f, dets, &t);
+  }
+  return t;
+}
+
+TEST(Yolov8Detector, HybridFindsEveryMarkerOfCleanAndPaperFramesWithIdAndCorners) {
+  for (const std::string prefix : {"clean_", "paper_"}) {
+    const Tally t = run("plugin: yolov8\nmodel: " + kModel, prefix);
+    ASSERT_GT(t.gt, 8) << prefix;
+    EXPECT_EQ(t.right, t.gt) << prefix;
+    EXPECT_EQ(t.false_pos, 0) << prefix;
+    EXPECT_LE(t.corner_err_sum / std::max(1, t.right), 1.0) << prefix;
+    EXPECT_LE(t.worst_corner_err, 2.0) << prefix;
+  }
+}
+
+TEST(Yolov8Detector, PureNetworkFindsTheMarkersOfCleanAndPaperFrames) {
+  // No decoding: the network's class is the id, its keypoints (refined on the edges) the corners.
+  const Tally t = run("plugin: yolov8\ndecode: false\nmodel: " + kModel, "");
+  const Tally cp = run("plugin: yolov8\ndecode: false\nmodel: " + kModel, "paper_");
+  ASSERT_GT(t.gt, 30);
+  EXPECT_GE(t.any_id, 0.9 * t.gt) << "markers found (any id) of " << t.gt;
+  EXPECT_GE(cp.right, 0.8 * cp.gt) << "paper frames: right id " << cp.right << " of " << cp.gt;
+  EXPECT_LE(cp.corner_err_sum / std::max(1, cp.right), 3.0);
+}
+
+TEST(Yolov8Detector, HardFramesGiveNoWrongIdsWhenDecoding) {
+  const Tally t = run("plugin: yolov8\nfallback_confidence: 1.0\nmodel: " + kModel, "hard_");
+  ASSERT_GT(t.gt, 8);
+  EXPECT_EQ(t.false_pos, 0);
+}
+
+TEST(Yolov8Detector, BoxCornersModeGivesTheBoxCorners) {
+  PluginHarness h("plugin: yolov8\ndecode: false\nrefine: false\ncorners: box\nmodel: " + kModel, PluginKind::kDetector);
+  const auto frames = load_frames("clean_");
+  yolotag::Frame frame;
+  frame.image = frames.at(0).image;
+  const auto dets = h.detect(frame);
+  ASSERT_FALSE(dets.empty());
+  for (const auto& d : dets) {
+    EXPECT_NEAR(d.corners[0].x, d.box.x, 1e-3);
+    EXPECT_NEAR(d.corners[2].y, d.box.y + d.box.height, 1e-3);
+  }
+}
+
+TEST(Yolov8Detector, OtherInputSizesAndGreyImagesWork) {
+  PluginHarness h("plugin: yolov8\ninput_size: [512, 288]\nmodel: " + kModel, PluginKind::kDetector);
+  const auto frames = load_frames("clean_");
+  yolotag::Frame frame;
+  cv::cvtColor(frames.at(0).image, frame.image, cv::COLOR_BGR2GRAY);
+  Tally t;
+  score(frames.at(0), h.detect(frame), &t);
+  EXPECT_EQ(t.right, t.gt);
+}
+
+TEST(Yolov8Detector, BadParametersAreNamed) {
+  auto expect_key = [](const std::string& yaml, const std::string& key) {
+    try {
+      PluginHarness h(yaml, PluginKind::kDetector);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const yolotag::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_key("plugin: yolov8\ninput_size: [500, 288]\nmodel: " + kModel, "input_size");
+  expect_key("plugin: yolov8\nids: [1, 2, 3]\nmodel: " + kModel, "ids");
+  expect_key("plugin: yolov8\nmodel: /nonexistent/model.onnx", "model");
+  expect_key("plugin: yolov8\nlayout: detect\nmodel: " + kModel, "layout");
+}
+
+}  // namespace

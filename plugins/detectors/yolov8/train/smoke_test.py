@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Training smoke test (CTest runs it when /usr/bin/python3 has torch): a few optimisation
+steps of a small YOLOv8 on the handful of rendered frames in tests/data/frames must lower the
+loss, the augmentation must keep every label consistent with its image size, and the ONNX
+export of the result must give OpenCV outputs equal to PyTorch's. Never a real training."""
+import os
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from data import Augmenter, RamDataset, collate  # noqa: E402
+from export import check_opencv, export  # noqa: E402
+from loss import YoloLoss  # noqa: E402
+from model import YOLOv8  # noqa: E402
+
+
+def main():
+    t0 = time.time()
+    torch.set_num_threads(2)
+    torch.manual_seed(0)
+    frames = os.path.join(HERE, "..", "tests", "data", "frames")
+    w, h = 224, 128
+    ds = RamDataset([frames], "test", w, h, nkpt=4, log=lambda *_: None)
+    assert len(ds) >= 4, f"expected the fixture frames under {frames}"
+    assert sum(len(l) for l in ds.labels) > 20
+
+    # Augmentation: keypoints stay inside the image where visible, boxes non-empty.
+    aug = Augmenter(ds, dict(mosaic=0.5, affine=1.0, hsv=1.0, blur=0.5, noise=0.5), seed=1)
+    n_aug = 0
+    for i in range(12):
+        img, lab = aug(i % len(ds))
+        assert img.shape == (h, w, 3) and img.dtype == np.uint8
+        if len(lab):
+            assert (lab[:, 3] > lab[:, 1]).all() and (lab[:, 4] > lab[:, 2]).all()
+            v = lab[:, 7::3] > 0
+            assert ((lab[:, 5::3][v] >= -0.5) & (lab[:, 5::3][v] <= w - 0.5)).all()
+            n_aug += len(lab)
+    assert n_aug > 0, "augmentation dropped every marker"
+
+    model = YOLOv8(nc=8, width=0.125, depth=0.33, reg_max=8, nkpt=4)
+    crit = YoloLoss(model)
+    opt = torch.optim.AdamW(model.parameters(), lr=0.004)
+    x, t = collate([ds.images[i] for i in range(len(ds))], [ds.labels[i] for i in range(len(ds))])
+    losses = []
+    for step in range(14):
+        loss, _ = crit(model(x), t)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(float(loss))
+    first, last = np.mean(losses[:3]), np.mean(losses[-3:])
+    print(f"loss {first:.3f} -> {last:.3f} over {len(losses)} steps")
+    assert np.isfinite(losses).all(), losses
+    assert last < 0.8 * first, f"loss did not fall: {losses}"
+
+    model.eval()
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "smoke.onnx")
+        export(model, path, w, h)
+        err = check_opencv(path, model, [ds.images[0]], w, h)
+    print(f"max |OpenCV - PyTorch| {err:.2e}; {time.time() - t0:.1f} s")
+    assert err < 1e-3, err
+
+
+if __name__ == "__main__":
+    main()

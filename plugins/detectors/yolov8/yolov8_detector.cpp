@@ -139,10 +139,6 @@ class Yolov8Detector final : public Detector {
     duplicate_iou_ = static_cast<float>(p.get_double("duplicate_iou"));
     max_det_ = static_cast<std::size_t>(p.get_int("max_detections"));
     id_offset_ = static_cast<int>(p.get_int("id_offset"));
-    const std::string corners = p.get_string("corners");
-    use_kpts_ = corners == "keypoints" || (corners == "auto" && spec_.nkpt == 4);
-    if (corners == "keypoints" && spec_.nkpt != 4)
-      throw ConfigError("corners", "keypoints requested but the model has no corner keypoints");
     refine_ = p.get_bool("refine");
     fallback_ = p.get_double("fallback_confidence");
     keep_unknown_ = p.get_bool("keep_unknown_ids");
@@ -161,11 +157,39 @@ class Yolov8Detector final : public Detector {
       throw ConfigError("ids", "the number of classes is unknown: give ids (one per class) or a sidecar");
     }
     stage_ = ctx.stage;
-    // One warm-up inference: OpenCV allocates its buffers on the first forward.
-    cv::Mat warm(spec_.input_height, spec_.input_width, CV_8UC3, cv::Scalar::all(spec_.pad_value));
-    Frame f;
-    f.image = warm;
-    (void)run_network(f.image);
+    // One inference on a blank input: OpenCV allocates its buffers on the first forward, and
+    // the output shapes tell (or check) the layout before any frame arrives.
+    const cv::Mat blank(spec_.input_height, spec_.input_width, CV_8UC3, cv::Scalar::all(spec_.pad_value));
+    std::vector<cv::Mat> outs;
+    try {
+      outs = run_network(blank);
+    } catch (const cv::Exception& e) {
+      throw ConfigError("input_size", "the model does not run at " + std::to_string(spec_.input_width) + "x" +
+                                          std::to_string(spec_.input_height) + ": " + e.what());
+    }
+    if (spec_.layout != yv::Layout::kRaw) {
+      const cv::Mat& o = outs.at(0);
+      const int c = o.dims == 3 ? std::min(o.size[1], o.size[2]) : -1;
+      if (layout == "auto" && meta.empty() && spec_.nc > 0) {
+        if (c == 4 + spec_.nc) spec_.layout = yv::Layout::kDetect, spec_.nkpt = 0;
+        else if (c == 4 + spec_.nc + 12) spec_.layout = yv::Layout::kPose, spec_.nkpt = 4;
+      }
+      const int want = 4 + spec_.nc + (spec_.layout == yv::Layout::kPose ? 12 : 0);
+      if (c != want)
+        throw ConfigError(meta.empty() ? "ids" : "metadata",
+                          "the model's output has " + std::to_string(c) + " channels; " +
+                              yv::to_string(spec_.layout) + " with " + std::to_string(spec_.nc) +
+                              " classes needs " + std::to_string(want));
+    }
+    try {
+      (void)decode_outputs(outs);
+    } catch (const std::exception& e) {
+      throw ConfigError("model", std::string("outputs do not match the layout: ") + e.what());
+    }
+    const std::string corners = p.get_string("corners");
+    if (corners == "keypoints" && spec_.nkpt != 4)
+      throw ConfigError("corners", "keypoints requested but the model has no corner keypoints");
+    use_kpts_ = corners != "box" && spec_.nkpt == 4;
   }
 
   std::vector<Detection> detect(const Frame& frame) override {

@@ -69,10 +69,24 @@ bool refine_corners(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners, co
       for (std::size_t k = 2; k + 2 < prof.size(); ++k)
         if (g[k] > bestg) bestg = g[k], best = static_cast<int>(k);
       if (best < 0 || bestg < 8.0) continue;  // no real edge here
-      const double gm = g[best - 1], g0 = g[best], gp = g[best + 1];
-      const double den = gm - 2 * g0 + gp;
-      const double off = std::abs(den) > 1e-9 ? std::clamp(0.5 * (gm - gp) / den, -0.5, 0.5) : 0.0;
-      const double dist = (best - (ns + 1) + off) * step;
+      // The edge is where the profile crosses half-way between its dark and light levels next
+      // to the gradient peak: unbiased for a symmetric blur, unlike the peak itself.
+      const int lo_i = std::max(0, best - 6), hi_i = std::min(static_cast<int>(prof.size()) - 1, best + 6);
+      double dark = prof[best], light = prof[best];
+      for (int k = lo_i; k <= hi_i; ++k) dark = std::min(dark, prof[k]), light = std::max(light, prof[k]);
+      const double mid = 0.5 * (dark + light);
+      double pos = -1;
+      for (int off = 0; off <= 6 && pos < 0; ++off)
+        for (int k : {best - off, best + off - 1}) {
+          if (k < 0 || k + 1 >= static_cast<int>(prof.size())) continue;
+          const double a0 = prof[k] - mid, a1 = prof[k + 1] - mid;
+          if ((a0 <= 0 && a1 > 0) || (a0 >= 0 && a1 < 0)) {
+            pos = k + a0 / (a0 - a1);
+            break;
+          }
+        }
+      if (pos < 0) continue;
+      const double dist = (pos - (ns + 1)) * step;
       const cv::Point2d p = base + n * dist;
       pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
     }

@@ -15,18 +15,27 @@ using namespace yolov8_test;
 
 namespace {
 
-// A dark square on a light background, drawn 8x supersampled and area-averaged, so that its
-// edges sit exactly where the corners say (OpenCV pixel convention).
+// A dark square on a light background, point-sampled 8x8 per pixel and averaged, so that its
+// edges sit exactly where the corners say (OpenCV pixel convention; corners clockwise on
+// screen: TL, TR, BR, BL).
 cv::Mat draw_square(const std::array<cv::Point2d, 4>& c, cv::Size size) {
   const int S = 8;
-  cv::Mat big(size.height * S, size.width * S, CV_8UC1, cv::Scalar(210));
-  std::vector<cv::Point> poly;
-  for (const auto& p : c)  // centre convention -> edge coordinates, scaled, back to centres
-    poly.emplace_back(static_cast<int>(std::lround((p.x + 0.5) * S - 0.5)),
-                      static_cast<int>(std::lround((p.y + 0.5) * S - 0.5)));
-  cv::fillConvexPoly(big, poly, cv::Scalar(30));
-  cv::Mat out;
-  cv::resize(big, out, size, 0, 0, cv::INTER_AREA);
+  cv::Mat out(size, CV_8UC1);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      int inside = 0;
+      for (int sy = 0; sy < S; ++sy)
+        for (int sx = 0; sx < S; ++sx) {
+          const cv::Point2d p(x - 0.5 + (sx + 0.5) / S, y - 0.5 + (sy + 0.5) / S);
+          bool in = true;
+          for (int k = 0; k < 4 && in; ++k) {
+            const cv::Point2d e = c[(k + 1) % 4] - c[k], q = p - c[k];
+            in = e.x * q.y - e.y * q.x >= 0;  // right of each edge in image coordinates (y down)
+          }
+          inside += in;
+        }
+      out.at<uchar>(y, x) = cv::saturate_cast<uchar>(210.0 - 180.0 * inside / (S * S));
+    }
   return out;
 }
 
@@ -34,7 +43,7 @@ TEST(Yolov8Refine, RecoversTheEdgesOfATiltedSquareToATenthOfAPixel) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(-1.5, 1.5);
   for (int trial = 0; trial < 5; ++trial) {
-    const double a = 0.1 + 0.25 * trial, s = 18 + 8 * trial;  // rotation, half size
+    const double a = 0.1 + 0.25 * trial, s = 12 + 6 * trial;  // rotation, half size (stays in the image)
     const cv::Point2d c0(80.3 + trial, 61.7);
     std::array<cv::Point2d, 4> truth;
     const cv::Point2d dirs[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};  // TL TR BR BL

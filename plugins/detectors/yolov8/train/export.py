@@ -24,7 +24,60 @@ import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from data import letterbox  # noqa: E402
-from model import ExportWrapper, YOLOv8  # noqa: E402
+from model import ExportWrapper, YOLOv8, make_anchors  # noqa: E402
+
+
+class UltralyticsLayout(torch.nn.Module):
+    """The same network with ultralytics' decoded output: one [1, 4 + nc + 3K, N] tensor
+    (box cx cy w h in input pixels, class scores after sigmoid, keypoints x y visibility),
+    for a fixed input size. Built only from ops OpenCV 4.6 runs: the DFL expectation is a
+    1x1 convolution, and every constant has the full shape of what it meets (4.6 fails at
+    forward on broadcast constants)."""
+
+    def __init__(self, model, w, h):
+        super().__init__()
+        self.model, self.nc, self.R, self.K = model, model.nc, model.reg_max, model.nkpt
+        hw = [(h // s, w // s) for s in model.strides]
+        anc, st = make_anchors(hw, model.strides)
+        n = anc.shape[0]
+        self.n = n
+        self.register_buffer("anc2", anc.T.reshape(1, 2, n).contiguous())
+        self.register_buffer("st2", st.T.expand(2, n).reshape(1, 2, n).contiguous())
+        if self.K:
+            self.register_buffer("kanc", (anc.T - 0.5).reshape(1, 1, 2, n).expand(1, self.K, 2, n).contiguous())
+            self.register_buffer("kst", st.T.reshape(1, 1, 1, n).expand(1, self.K, 2, n).contiguous())
+        self.dfl = torch.nn.Conv2d(self.R, 1, 1, bias=False)
+        self.dfl.weight.data[:] = torch.arange(self.R, dtype=torch.float32).view(1, self.R, 1, 1)
+        self.dfl.requires_grad_(False)
+
+    def forward(self, x):
+        out = self.model(x)
+        n, R = self.n, self.R
+        box = torch.cat([lv[0].reshape(1, 4 * R, -1) for lv in out], 2)
+        cls = torch.cat([lv[1].reshape(1, self.nc, -1) for lv in out], 2).sigmoid()
+        d = self.dfl(box.reshape(1, 4, R, n).transpose(2, 1).softmax(1)).reshape(1, 4, n)
+        x1y1 = self.anc2 - d[:, 0:2]
+        x2y2 = self.anc2 + d[:, 2:4]
+        cxy = (x1y1 + x2y2) * 0.5 * self.st2
+        wh = (x2y2 - x1y1) * self.st2
+        parts = [cxy, wh, cls]
+        if self.K:
+            k = torch.cat([lv[2].reshape(1, 3 * self.K, -1) for lv in out], 2).reshape(1, self.K, 3, n)
+            xy = (k[:, :, 0:2] * 2.0 + self.kanc) * self.kst
+            v = k[:, :, 2:3].sigmoid()
+            parts.append(torch.cat([xy, v], 2).reshape(1, 3 * self.K, n))
+        return torch.cat(parts, 1)
+
+
+def export_ultralytics(model, path, w, h):
+    wrapper = UltralyticsLayout(model, w, h).eval()
+    torch.onnx.export(wrapper, torch.zeros(1, 3, h, w), path, opset_version=12, input_names=["images"],
+                      output_names=["output0"], do_constant_folding=True)
+    m = onnx.load(path)
+    removed = remove_identity(m)
+    onnx.checker.check_model(m)
+    onnx.save(m, path)
+    return wrapper, removed
 
 
 def remove_identity(model):
@@ -81,10 +134,10 @@ def export(model, path, w, h):
     return removed
 
 
-def write_sidecar(path, model, cfg, w, h, conf, metrics):
+def write_sidecar(path, model, cfg, w, h, conf, metrics, fmt="yolotag-raw-v1"):
     ids = cfg.get("ids") or list(range(1, model.nc + 1))
     side = dict(
-        format="yolotag-raw-v1",
+        format=fmt,
         input=dict(width=w, height=h, channels="bgr", scale=1.0 / 255.0, letterbox_pad=114),
         nc=model.nc, reg_max=model.reg_max, nkpt=model.nkpt, strides=list(model.strides),
         outputs=output_names(model),
@@ -125,13 +178,33 @@ def main():
     ap.add_argument("--imgsz", nargs=2, type=int, help="input width height (default: the training size)")
     ap.add_argument("--check-images", help="folder of images for the OpenCV-vs-PyTorch check")
     ap.add_argument("--conf", type=float, default=0.4, help="operating threshold written to the sidecar")
+    ap.add_argument("--layout", choices=["raw", "ultralytics"], default="raw",
+                    help="raw: per-level head outputs (decoded by the plugin, any input size); ultralytics: one "
+                         "decoded [1, 4+nc+3K, N] tensor at a fixed input size, as ultralytics exports")
+    ap.add_argument("--no-sidecar", action="store_true", help="write no sidecar (tests the plugin's inference)")
     a = ap.parse_args()
     torch.set_num_threads(2)
     model, cfg, metrics = load_model(a.checkpoint)
     w, h = a.imgsz or cfg["imgsz"]
-    removed = export(model, a.onnx, w, h)
     side = os.path.splitext(a.onnx)[0] + ".yaml"
-    write_sidecar(side, model, cfg, w, h, a.conf, metrics)
+    if a.layout == "ultralytics":
+        wrapper, removed = export_ultralytics(model, a.onnx, w, h)
+        if not a.no_sidecar:
+            write_sidecar(side, model, cfg, w, h, a.conf, metrics, "ultralytics-pose" if model.nkpt else
+                          "ultralytics-detect")
+        net = cv2.dnn.readNetFromONNX(a.onnx)
+        x = torch.rand(1, 3, h, w)
+        net.setInput(x.numpy())
+        with torch.no_grad():
+            err = float(np.abs(net.forward() - wrapper(x).numpy()).max())
+        print(f"exported {a.onnx} (ultralytics layout, {os.path.getsize(a.onnx) / 1e6:.2f} MB); "
+              f"max |OpenCV - PyTorch| = {err:.2e}")
+        if err > 1e-2:
+            raise SystemExit("OpenCV's outputs differ from PyTorch's")
+        return
+    removed = export(model, a.onnx, w, h)
+    if not a.no_sidecar:
+        write_sidecar(side, model, cfg, w, h, a.conf, metrics)
     if a.check_images:
         files = sorted(glob.glob(os.path.join(a.check_images, "*.jpg")))[:4]
         images = [cv2.imread(f) for f in files]

@@ -226,6 +226,12 @@ class Yolov8Detector final : public Detector {
       d.box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
       d.id = class_to_id(c.cls);
       if (decoder_) {
+        // Class-aware NMS can leave boxes of two classes on one marker: once a marker has
+        // decoded, a weaker box over it needs no second decode (it would be a duplicate).
+        bool covered = false;
+        for (const Item& k : items)
+          covered = covered || (k.decoded && overlap(k.det.box, d.box) > duplicate_iou_);
+        if (covered) continue;
         if (auto m = decoder_->decode(grey, d.box, decode_margin_, decode_min_side_)) {
           if (!keep_unknown_ && !known_id(m->id)) continue;
           d.id = m->id;
@@ -257,10 +263,7 @@ class Yolov8Detector final : public Detector {
     for (const Item& it : items) {
       bool dup = false;
       for (const Item* k : kept) {
-        const cv::Rect2d& a = k->det.box;
-        const cv::Rect2d& b = it.det.box;
-        const double inter = (a & b).area(), uni = a.area() + b.area() - inter;
-        if (uni > 0 && inter / uni > duplicate_iou_) {
+        if (overlap(k->det.box, it.det.box) > duplicate_iou_) {
           dup = true;
           break;
         }
@@ -274,6 +277,10 @@ class Yolov8Detector final : public Detector {
   }
 
  private:
+  static double overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
+    const double inter = (a & b).area(), uni = a.area() + b.area() - inter;
+    return uni > 0 ? inter / uni : 0.0;
+  }
   static cv::Rect2d box_of(const std::array<cv::Point2d, 4>& c) {
     double x0 = c[0].x, y0 = c[0].y, x1 = x0, y1 = y0;
     for (const auto& q : c) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);

@@ -1,6 +1,7 @@
 // The shipped model through the plugin, loaded the way a pipeline loads it, on fixed rendered
 // frames (tests/data/frames: sim source, clean, paper and hard presets, seeds the training
 // never saw): every fully visible marker is found with its id and its corners, nothing else.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -124,6 +125,35 @@ TEST(Yolov8Detector, OtherInputSizesAndGreyImagesWork) {
   Tally t;
   score(frames.at(0), h.detect(frame), &t);
   EXPECT_EQ(t.right, t.gt);
+}
+
+TEST(Yolov8Detector, UltralyticsPoseExportOfTheSameNetworkGivesTheSameDetections) {
+  // tests/data/yolotag_n_ultralytics.onnx: the shipped checkpoint exported by
+  // `train/export.py --layout ultralytics --no-sidecar` (one [1, 4+8+12, N] output, decoded in
+  // the graph). Without a sidecar the plugin needs the ids and the input size, and tells the
+  // pose layout from the channel count.
+  const std::string ul = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/yolotag_n_ultralytics.onnx";
+  PluginHarness raw("plugin: yolov8\ndecode: false\nrefine: false\nmodel: " + kModel, PluginKind::kDetector);
+  PluginHarness u("plugin: yolov8\ndecode: false\nrefine: false\nids: [1, 2, 3, 4, 5, 6, 7, 8]\n"
+                  "input_size: [448, 256]\nmodel: " + ul, PluginKind::kDetector);
+  int compared = 0;
+  for (const TestFrame& f : load_frames()) {
+    yolotag::Frame frame;
+    frame.image = f.image;
+    auto a = raw.detect(frame), b = u.detect(frame);
+    ASSERT_EQ(a.size(), b.size()) << f.name;
+    auto by_x = [](const yolotag::Detection& p, const yolotag::Detection& q) { return p.box.x < q.box.x; };
+    std::sort(a.begin(), a.end(), by_x);
+    std::sort(b.begin(), b.end(), by_x);
+    for (std::size_t i = 0; i < a.size(); ++i, ++compared) {
+      EXPECT_EQ(a[i].id, b[i].id) << f.name;
+      EXPECT_NEAR(a[i].confidence, b[i].confidence, 1e-4) << f.name;
+      EXPECT_NEAR(a[i].box.x, b[i].box.x, 0.05) << f.name;
+      EXPECT_NEAR(a[i].box.width, b[i].box.width, 0.05) << f.name;
+      EXPECT_LT(mean_corner_error(a[i].corners, b[i].corners), 0.05) << f.name;
+    }
+  }
+  EXPECT_GT(compared, 30);
 }
 
 TEST(Yolov8Detector, BadParametersAreNamed) {

@@ -7,7 +7,8 @@
 //
 // The pipeline gives the camera, the map and the source (its sinks are not run). Frames are
 // rendered once and kept in memory, so every detector sees identical images and the timing
-// measures the detector alone (one warm-up frame first).
+// measures the detector alone (one warm-up frame first); each frame goes through every detector
+// in turn, so a busy machine slows them alike.
 //
 // Scoring: a ground-truth marker counts when at least `min-visible` of its black square is in
 // view (default 1: fully visible) and its box is at least `min-side` px; markers seen less
@@ -186,22 +187,31 @@ int run(const Options& o) {
   if (!o.json.empty()) json.open(o.json, std::ios::app);
   std::printf("%-28s %6s %6s %7s %7s %8s %8s %7s %7s %7s %7s\n", "detector", "frames", "gt", "recall", "prec",
               "wrong_id", "any_id", "c_err", "c_p95", "ms_med", "ms_mean");
+  // Every detector is configured first; then each frame goes through all of them in turn, so
+  // that a busy machine slows them alike (timings are only comparable side by side).
+  std::vector<StagePtr<Detector>> dets;
   for (const DetectorArg& da : o.detectors) {
     StageConfig sc = load_stage_text(da.yaml, PluginKind::kDetector, fs::current_path(), registry);
-    StagePtr<Detector> det = sc.library->create_as<Detector>();
+    dets.push_back(sc.library->create_as<Detector>());
     ctx.stage = "detector " + da.name;
-    det->configure(sc.params, ctx);
-    (void)det->detect(frames.front());  // warm-up
-    Score s;
-    for (const Frame& f : frames) {
+    dets.back()->configure(sc.params, ctx);
+    (void)dets.back()->detect(frames.front());  // warm-up
+  }
+  std::vector<Score> scores(dets.size());
+  for (const Frame& f : frames) {
+    for (std::size_t i = 0; i < dets.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
-      const std::vector<Detection> d = det->detect(f);
+      const std::vector<Detection> d = dets[i]->detect(f);
       const auto t1 = std::chrono::steady_clock::now();
-      s.ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      ++s.frames;
-      score_frame(f, d, o, &s);
+      scores[i].ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      ++scores[i].frames;
+      score_frame(f, d, o, &scores[i]);
     }
-    det->close();
+  }
+  for (std::size_t i = 0; i < dets.size(); ++i) {
+    dets[i]->close();
+    const DetectorArg& da = o.detectors[i];
+    const Score& s = scores[i];
     const double recall = s.gt ? static_cast<double>(s.tp) / s.gt : NAN;
     const double prec = (s.tp + s.fp) ? static_cast<double>(s.tp) / (s.tp + s.fp) : NAN;
     const double any = s.gt ? static_cast<double>(s.any_id) / s.gt : NAN;

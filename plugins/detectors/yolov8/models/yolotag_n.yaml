@@ -1,0 +1,65 @@
+# Sidecar of the ONNX model beside it: read by the yolov8 detector plugin.
+format: yolotag-raw-v1
+input:
+  width: 448
+  height: 256
+  channels: bgr
+  scale: 0.00392156862745098
+  letterbox_pad: 114
+nc: 8
+reg_max: 8
+nkpt: 4
+strides:
+- 8
+- 16
+- 32
+outputs:
+- box8
+- cls8
+- kpt8
+- box16
+- cls16
+- kpt16
+- box32
+- cls32
+- kpt32
+ids:
+- 1
+- 2
+- 3
+- 4
+- 5
+- 6
+- 7
+- 8
+names:
+- tag36h11_1
+- tag36h11_2
+- tag36h11_3
+- tag36h11_4
+- tag36h11_5
+- tag36h11_6
+- tag36h11_7
+- tag36h11_8
+family: tag36h11
+conf: 0.4
+train:
+  width: 0.125
+  depth: 0.33
+  imgsz:
+  - 448
+  - 256
+  epochs: 4
+val_metrics:
+  images: 300
+  targets: 2165
+  map50: 0.3682
+  map: 0.2475
+  precision: 0.5938
+  recall: 0.0439
+  corner_err_px: 3.1891
+  corner_err_p95_px: 7.1946
+  epoch: 1
+  it: 234
+  train_hours: 0.325
+  val_s: 24.202

@@ -153,3 +153,54 @@ def evaluate(model, ds, conf_thr=0.25, iou_nms=0.6, batch=16, max_images=0, log=
                 precision=tp_thr / max(tp_thr + fp_thr, 1), recall=tp_thr / max(n_gt, 1),
                 corner_err_px=float(np.mean(corner_err)) if corner_err else float("nan"),
                 corner_err_p95_px=float(np.percentile(corner_err, 95)) if corner_err else float("nan"))
+
+
+def main():
+    """mAP50, mAP50-95, precision / recall at a threshold and corner error of a checkpoint on
+    one split of a data set (network only: no full-resolution decoding).
+        /usr/bin/python3 evaluate.py runs/X/best.pt --data data/sim --split test [--prefix paper_]"""
+    import argparse
+    import glob
+    import json
+    import os
+    import sys
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from data import RamDataset
+    from export import load_model
+    ap = argparse.ArgumentParser()
+    ap.add_argument("checkpoint")
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--split", default="test")
+    ap.add_argument("--prefix", default="", help="only images whose name starts with this (e.g. paper_)")
+    ap.add_argument("--imgsz", nargs=2, type=int)
+    ap.add_argument("--max-images", type=int, default=0)
+    ap.add_argument("--conf", type=float, default=0.5)
+    a = ap.parse_args()
+    torch.set_num_threads(2)
+    model, cfg, _ = load_model(a.checkpoint)
+    w, h = a.imgsz or cfg["imgsz"]
+    ds = RamDataset([a.data], a.split, w, h, model.nkpt, 0, log=lambda *_: None) if not a.prefix else None
+    if a.prefix:
+        # a filtered view: RamDataset over a temporary folder of links
+        import tempfile
+        tmp = tempfile.mkdtemp()
+        for sub in ("images", "labels"):
+            os.makedirs(os.path.join(tmp, sub, a.split))
+        files = sorted(glob.glob(os.path.join(a.data, "images", a.split, a.prefix + "*")))
+        if a.max_images:
+            files = files[:: max(1, len(files) // a.max_images)][: a.max_images]
+        for f in files:
+            stem = os.path.splitext(os.path.basename(f))[0]
+            os.symlink(f, os.path.join(tmp, "images", a.split, os.path.basename(f)))
+            lab = os.path.join(a.data, "labels", a.split, stem + ".txt")
+            if os.path.exists(lab):
+                os.symlink(lab, os.path.join(tmp, "labels", a.split, stem + ".txt"))
+        ds = RamDataset([tmp], a.split, w, h, model.nkpt, 0, log=lambda *_: None)
+    m = evaluate(model, ds, conf_thr=a.conf, max_images=a.max_images)
+    m.update(checkpoint=a.checkpoint, split=a.split, prefix=a.prefix, imgsz=[w, h], conf=a.conf)
+    print(json.dumps(m))
+
+
+if __name__ == "__main__":
+    main()

@@ -50,16 +50,3 @@ train:
   - 448
   - 256
   epochs: 3
-val_metrics:
-  images: 300
-  targets: 2065
-  map50: 0.9945
-  map: 0.8788
-  precision: 0.9955
-  recall: 0.9734
-  corner_err_px: 1.6291
-  corner_err_p95_px: 4.4016
-  epoch: 2
-  it: 804
-  train_hours: 0.8725
-  val_s: 15.8856

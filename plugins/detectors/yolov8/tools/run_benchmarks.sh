@@ -18,12 +18,14 @@ mkdir -p "$(dirname "$OUT")"
 DETS=(
   --detector "apriltag_d1={plugin: apriltag, decimate: 1, threads: 2}"
   --detector "apriltag_d2={plugin: apriltag, decimate: 2, threads: 2}"
-  --detector "yolov8_hybrid_448={plugin: yolov8, model: $MODEL, threads: 2}"
-  --detector "yolov8_pure_448={plugin: yolov8, model: $MODEL, decode: false, threads: 2}"
+  --detector "yolov8_hybrid_448={plugin: yolov8, model: $MODEL, input_size: [448, 256], threads: 2}"
   --detector "yolov8_hybrid_384={plugin: yolov8, model: $MODEL, input_size: [384, 224], threads: 2}"
+  --detector "yolov8_hybrid_352={plugin: yolov8, model: $MODEL, input_size: [352, 224], threads: 2}"
   --detector "yolov8_hybrid_320={plugin: yolov8, model: $MODEL, input_size: [320, 192], threads: 2}"
-  --detector "yolov8_hybrid_512={plugin: yolov8, model: $MODEL, input_size: [512, 288], threads: 2}"
-  --detector "yolov8_pure_box_448={plugin: yolov8, model: $MODEL, decode: false, refine: false, corners: box, threads: 2}"
+  --detector "yolov8_pure_448={plugin: yolov8, model: $MODEL, input_size: [448, 256], decode: false, threads: 2}"
+  --detector "yolov8_pure_384={plugin: yolov8, model: $MODEL, input_size: [384, 224], decode: false, threads: 2}"
+  --detector "yolov8_pure_320={plugin: yolov8, model: $MODEL, input_size: [320, 192], decode: false, threads: 2}"
+  --detector "yolov8_boxcorners_384={plugin: yolov8, model: $MODEL, input_size: [384, 224], decode: false, refine: false, corners: box, threads: 2}"
 )
 i=0
 for preset in paper hard; do

@@ -40,7 +40,8 @@ def postprocess(boxes, scores, kpts, conf=0.25, iou=0.5, max_det=100, class_awar
     sc = scores[np.arange(len(cls)), cls]
     m = sc > conf
     b, s, c = boxes[m], sc[m], cls[m]
-    k = kpts[m].reshape(m.sum(), -1) if kpts is not None else np.zeros((m.sum(), 0))
+    n = int(m.sum())
+    k = kpts[m].reshape(n, kpts.shape[1] * kpts.shape[2]) if kpts is not None else np.zeros((n, 0))
     if len(b) == 0:
         return np.zeros((0, 6 + k.shape[1]), np.float32)
     offset = (c[:, None] * 10000.0) if class_aware else 0.0

@@ -1,8 +1,8 @@
 # Sidecar of the ONNX model beside it: read by the yolov8 detector plugin.
 format: yolotag-raw-v1
 input:
-  width: 448
-  height: 256
+  width: 320
+  height: 192
   channels: bgr
   scale: 0.00392156862745098
   letterbox_pad: 114

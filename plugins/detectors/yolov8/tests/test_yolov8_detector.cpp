@@ -35,7 +35,7 @@ void score(const TestFrame& f, const std::vector<yolotag::Detection>& dets, Tall
     int best = -1;
     double best_iou = 0.5;
     for (std::size_t i = 0; i < f.markers.size(); ++i) {
-      const cv::Rect2d g = box_of(f.markers[i].corners);
+      const cv::Rect2d g = box_of(f.markers[i].corners) & cv::Rect2d(-0.5, -0.5, f.image.cols, f.image.rows);
       const double inter = (g & d.box).area(), uni = g.area() + d.box.area() - inter;
       if (uni > 0 && inter / uni >= best_iou) best_iou = inter / uni, best = static_cast<int>(i);
     }
@@ -133,7 +133,8 @@ TEST(Yolov8Detector, UltralyticsPoseExportOfTheSameNetworkGivesTheSameDetections
   // the graph). Without a sidecar the plugin needs the ids and the input size, and tells the
   // pose layout from the channel count.
   const std::string ul = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/yolotag_n_ultralytics.onnx";
-  PluginHarness raw("plugin: yolov8\ndecode: false\nrefine: false\nmodel: " + kModel, PluginKind::kDetector);
+  PluginHarness raw("plugin: yolov8\ndecode: false\nrefine: false\ninput_size: [448, 256]\nmodel: " + kModel,
+                    PluginKind::kDetector);
   PluginHarness u("plugin: yolov8\ndecode: false\nrefine: false\nids: [1, 2, 3, 4, 5, 6, 7, 8]\n"
                   "input_size: [448, 256]\nmodel: " + ul, PluginKind::kDetector);
   int compared = 0;

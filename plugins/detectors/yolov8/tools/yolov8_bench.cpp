@@ -106,8 +106,10 @@ void score_frame(const Frame& f, const std::vector<Detection>& dets, const Optio
     bool counted, matched = false, found_any = false;
   };
   std::vector<Gt> gts;
+  // Boxes clipped to the image (pixel edges at -0.5 and size - 0.5), as a detector reports them.
+  const cv::Rect2d frame_box(-0.5, -0.5, f.image.cols, f.image.rows);
   for (const Detection& g : f.gt_markers) {
-    const cv::Rect2d b = box_of(g.corners);
+    const cv::Rect2d b = box_of(g.corners) & frame_box;
     const bool counted = g.confidence >= o.min_visible - 1e-9 && std::min(b.width, b.height) >= o.min_side;
     gts.push_back({&g, b, counted});
     if (counted) ++s->gt;
@@ -120,7 +122,7 @@ void score_frame(const Frame& f, const std::vector<Detection>& dets, const Optio
     Gt* best = nullptr;
     double best_iou = 0.5;
     for (Gt& g : gts) {
-      const double v = iou(d->box.area() > 0 ? d->box : box_of(d->corners), g.box);
+      const double v = iou((d->box.area() > 0 ? d->box : box_of(d->corners)) & frame_box, g.box);
       if (v >= best_iou) best_iou = v, best = &g;
     }
     if (!best) {

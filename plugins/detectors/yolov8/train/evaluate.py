@@ -188,13 +188,13 @@ def main():
         tmp = tempfile.mkdtemp()
         for sub in ("images", "labels"):
             os.makedirs(os.path.join(tmp, sub, a.split))
-        files = sorted(glob.glob(os.path.join(a.data, "images", a.split, a.prefix + "*")))
+        files = sorted(glob.glob(os.path.join(os.path.abspath(a.data), "images", a.split, a.prefix + "*")))
         if a.max_images:
             files = files[:: max(1, len(files) // a.max_images)][: a.max_images]
         for f in files:
             stem = os.path.splitext(os.path.basename(f))[0]
             os.symlink(f, os.path.join(tmp, "images", a.split, os.path.basename(f)))
-            lab = os.path.join(a.data, "labels", a.split, stem + ".txt")
+            lab = os.path.join(os.path.abspath(a.data), "labels", a.split, stem + ".txt")
             if os.path.exists(lab):
                 os.symlink(lab, os.path.join(tmp, "labels", a.split, stem + ".txt"))
         ds = RamDataset([tmp], a.split, w, h, model.nkpt, 0, log=lambda *_: None)

@@ -22,11 +22,24 @@ add_library(yolotag_sim_core STATIC
 target_include_directories(yolotag_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(yolotag_sim_core PUBLIC yolotag yaml-cpp opencv_imgcodecs apriltag::apriltag
                                               apriltag::apriltag-utils)
-target_compile_options(yolotag_sim_core PRIVATE -Wall -Wextra)
+# No errno from sqrt: lets the per-pixel noise loop vectorise.
+target_compile_options(yolotag_sim_core PRIVATE -Wall -Wextra -fno-math-errno)
 set_target_properties(yolotag_sim_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 yolotag_add_plugin(sim source SOURCES sim_source.cpp LIBRARIES yolotag_sim_core)
 
 if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_min_snap SOURCES tests/test_min_snap.cpp LIBRARIES yolotag_sim_core)
+  yolotag_add_plugin_test(test_sim_paths SOURCES tests/test_paths.cpp LIBRARIES yolotag_sim_core)
+  yolotag_add_plugin_test(test_sim_render_accuracy SOURCES tests/test_render_accuracy.cpp
+                          LIBRARIES yolotag_sim_core apriltag::apriltag)
+  add_dependencies(test_sim_render_accuracy yolotag_source_sim)
+endif()
+
+# Render speed (not a test): build/bin/bench_sim
+find_package(benchmark QUIET)
+if(YOLOTAG_BUILD_TESTS AND benchmark_FOUND)
+  add_executable(bench_sim bench/bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE yolotag_sim_core benchmark::benchmark)
+  target_compile_definitions(bench_sim PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

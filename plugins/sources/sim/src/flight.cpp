@@ -60,13 +60,14 @@ Eigen::Isometry3d Flight::nominal_world_from_body(double t) const {
   }
 
   Eigen::Matrix3d r;
-  const Eigen::Vector3d heading(std::cos(yaw), std::sin(yaw), 0.0);
   if (options_.tilt_from_acceleration) {
-    // Thrust must point along a + g z: that fixes body z; yaw fixes the rest.
+    // Thrust must point along a + g z: that fixes body z. Body x stays in the vertical plane
+    // of the heading, so the ZYX yaw of the attitude (the framework's yaw) is exactly `yaw`.
     const Eigen::Vector3d z_b = (a + Eigen::Vector3d(0, 0, 9.81)).normalized();
-    const Eigen::Vector3d y_b = z_b.cross(heading).normalized();
-    r.col(0) = y_b.cross(z_b);
-    r.col(1) = y_b;
+    const Eigen::Vector3d y_c(-std::sin(yaw), std::cos(yaw), 0.0);
+    const Eigen::Vector3d x_b = y_c.cross(z_b).normalized();
+    r.col(0) = x_b;
+    r.col(1) = z_b.cross(x_b);
     r.col(2) = z_b;
   } else {
     r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();

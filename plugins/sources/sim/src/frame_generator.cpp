@@ -29,9 +29,9 @@ FrameGenerator::FrameGenerator(const CameraModel& calibrated, const LandmarkMap&
   settings_.scene.occluder_seed = settings_.seed;
   flight_ = std::make_unique<Flight>(std::move(path), settings_.flight);
   scene_ = std::make_shared<Scene>(settings_.scene, map);
-  renderer_ = std::make_unique<Renderer>(rendering_lens(calibrated, r.distortion_scale), scene_);
+  renderer_ = std::make_unique<Renderer>(rendering_lens(calibrated, r.distortion_scale), scene_, r.optics_blur_px);
   SensorOptions so;
-  so.optics_blur_px = r.optics_blur_px;
+  so.optics_blur_px = 0.0;  // the renderer applies the lens PSF (see Renderer)
   so.vignetting = r.vignetting;
   so.read_noise = r.read_noise;
   so.shot_noise = r.shot_noise;
@@ -95,7 +95,7 @@ Frame FrameGenerator::frame(std::size_t k) const {
     poses.start = world_from_camera(t - half);
     poses.end = world_from_camera(t + half);
     cv::Mat blurred;
-    apply_motion_blur(sharp, depth, renderer_->lens(), renderer_->rays(), poses, &blurred);
+    apply_motion_blur(sharp, depth, *renderer_, poses, &blurred);
     sharp = blurred;
   }
   sensor_->apply(&sharp, exposure_gain(t), frame_rng(settings_.seed, n, kNoise).next());

@@ -21,8 +21,10 @@ Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, c
   return Eigen::Vector2d(b.x - a.x, b.y - a.y);
 }
 
-void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const CameraModel& lens,
-                       const RayTable& rays, const ExposurePoses& poses, cv::Mat* out) {
+void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const Renderer& renderer,
+                       const ExposurePoses& poses, cv::Mat* out) {
+  const CameraModel& lens = renderer.lens();
+  const RayTable& rays = renderer.rays();
   const int w = sharp.cols, h = sharp.rows;
   cv::Mat padded;
   cv::copyMakeBorder(sharp, padded, kPad, kPad, kPad, kPad, cv::BORDER_REPLICATE);
@@ -33,7 +35,7 @@ void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, co
     for (int tx = 0; tx < w; tx += kTile) {
       const int tw = std::min(kTile, w - tx);
       const int cc = tx + tw / 2, cr = ty + th / 2;
-      Eigen::Vector2d v = exposure_motion(lens, rays, poses, cc, cr, depth[static_cast<std::size_t>(cr) * w + cc]);
+      Eigen::Vector2d v = exposure_motion(lens, rays, poses, cc, cr, renderer.distance(poses.mid, cc, cr, depth));
       const double len = v.norm();
       if (len < 0.3) {
         for (int y = 0; y < th; ++y)

@@ -13,6 +13,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "lens.hpp"
+#include "renderer.hpp"
 
 namespace yolotag::sim {
 
@@ -26,7 +27,8 @@ Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, c
                                 int row, float depth);
 
 // Blurs `sharp` (CV_8UC3) into `out`. Tiles whose motion is under 0.3 px are copied.
-void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const CameraModel& lens,
-                       const RayTable& rays, const ExposurePoses& poses, cv::Mat* out);
+// `depth` is the renderer's buffer for `sharp` (rendered at poses.mid).
+void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const Renderer& renderer,
+                       const ExposurePoses& poses, cv::Mat* out);
 
 }  // namespace yolotag::sim

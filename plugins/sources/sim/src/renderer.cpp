@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -65,8 +66,11 @@ struct FaceSampler {
 
 }  // namespace
 
-Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene)
-    : lens_(lens), rays_(lens), scene_(std::move(scene)) {
+Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px)
+    : lens_(lens),
+      rays_(lens),
+      scene_(std::move(scene)),
+      footprint_scale_(static_cast<float>(std::sqrt(1.0 + 12.0 * optics_blur_px * optics_blur_px))) {
   // Exact rays through the block corners (pixel coordinates multiples of kBlock; the last
   // ones may lie just outside the image, which the lens model handles).
   blocks_x_ = (lens_.width() + kBlock - 1) / kBlock;
@@ -85,8 +89,8 @@ Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene)
 
 void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const {
   bgr->create(lens_.height(), lens_.width(), CV_8UC3);
-  depth->resize(static_cast<std::size_t>(lens_.width()) * lens_.height());
-  render_room(world_from_camera, bgr, depth->data());
+  depth->assign(static_cast<std::size_t>(lens_.width()) * lens_.height(), std::numeric_limits<float>::infinity());
+  render_room(world_from_camera, bgr);
   for (const SceneMarker& m : scene_->markers()) render_marker(m, world_from_camera, bgr, depth->data());
   for (const Occluder& o : scene_->occluders()) render_occluder(o, world_from_camera, bgr, depth->data());
 }
@@ -143,7 +147,7 @@ inline void store(std::uint8_t* px, std::uint32_t c) {
 
 }  // namespace
 
-void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, float* depth) const {
+void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr) const {
   const Eigen::Matrix3f R = world_from_camera.linear().cast<float>();
   const Eigen::Vector3f o = world_from_camera.translation().cast<float>();
   const Eigen::Vector3f lo = scene_->options().room_lo.cast<float>();
@@ -212,14 +216,16 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
           const float fy = (y - y0) * kInvB;
           const float ul = u00 + (u01 - u00) * fy, ur = u10 + (u11 - u10) * fy;
           const float vl = v00 + (v01 - v00) * fy, vr = v10 + (v11 - v10) * fy;
-          const float tl = c00.t + (c01.t - c00.t) * fy, tr = c10.t + (c11.t - c10.t) * fy;
-          const float du = (ur - ul) * kInvB, dv = (vr - vl) * kInvB, dt = (tr - tl) * kInvB;
+          const float du = (ur - ul) * kInvB, dv = (vr - vl) * kInvB;
           std::uint8_t* out = bgr->ptr<std::uint8_t>(y) + 3 * x0;
-          float* dep = depth + static_cast<std::size_t>(y) * w + x0;
-          for (int x = 0; x < x1 - x0; ++x) {
-            store(out + 3 * x, sample_bilinear(tex, ul + du * x, vl + dv * x));
-            dep[x] = tl + dt * x;
+          // 4-byte stores: the spare byte lands on the next pixel, written after this one
+          // (except at the row's end, hence the last pixel's 3-byte store).
+          const int n = x1 - x0 - (x1 == w ? 1 : 0);
+          for (int x = 0; x < n; ++x) {
+            const std::uint32_t c = sample_bilinear(tex, ul + du * x, vl + dv * x);
+            std::memcpy(out + 3 * x, &c, 4);
           }
+          if (n < x1 - x0) store(out + 3 * n, sample_bilinear(tex, ul + du * n, vl + dv * n));
         }
         continue;
       }
@@ -234,11 +240,25 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
           const FaceSampler& s = fs[hit.face];
           const int level = mip_level(hit.footprint, s.nlevels);
           store(out + 3 * x, sample_bilinear(s.levels[level], (hit.u - s.u0) * s.su[level], (hit.v - s.v0) * s.sv[level]));
-          depth[i] = hit.t;
         }
       }
     }
   }
+}
+
+float Renderer::distance(const Eigen::Isometry3d& world_from_camera, int col, int row,
+                         const std::vector<float>& depth) const {
+  const float object = depth[static_cast<std::size_t>(row) * lens_.width() + col];
+  if (std::isfinite(object)) return object;
+  // The room: the ray leaves the box through its nearest face.
+  const Eigen::Vector3d d = world_from_camera.linear() * rays_.ray(col, row);
+  const Eigen::Vector3d o = world_from_camera.translation();
+  double t = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0) t = std::min(t, (scene_->options().room_hi[a] - o[a]) / d[a]);
+    if (d[a] < 0) t = std::min(t, (scene_->options().room_lo[a] - o[a]) / d[a]);
+  }
+  return static_cast<float>(t);
 }
 
 bool Renderer::image_bounds(const std::vector<Eigen::Vector3d>& world_points, const Eigen::Isometry3d& world_from_camera,
@@ -319,7 +339,7 @@ void Renderer::render_marker(const SceneMarker& marker, const Eigen::Isometry3d&
       const float den = Hw[0] * r0 + Hw[1] * r1 + Hw[2] * r2;
       if (den >= -1e-6f) continue;  // ray misses the front of the sheet
       const float t = neg_oz / den;
-      if (t > depth[i] * 1.0005f + 1e-3f) continue;  // something is in front
+      if (t > depth[i] * 1.0005f + 1e-3f) continue;  // another marker is in front
       const float inv = 1.f / den;
       const float cx = (Hx[0] * r0 + Hx[1] * r1 + Hx[2] * r2) * inv;
       const float cy = (Hy[0] * r0 + Hy[1] * r1 + Hy[2] * r2) * inv;
@@ -328,8 +348,8 @@ void Renderer::render_marker(const SceneMarker& marker, const Eigen::Isometry3d&
       const float sx = r2 * inv;
       const float dcx_dx = (Hx[0] - cx * Hw[0]) * sx * inv_fx, dcx_dy = (Hx[1] - cx * Hw[1]) * sx * inv_fy;
       const float dcy_dx = (Hy[0] - cy * Hw[0]) * sx * inv_fx, dcy_dy = (Hy[1] - cy * Hw[1]) * sx * inv_fy;
-      const float hx = 0.5f * (std::abs(dcx_dx) + std::abs(dcx_dy));
-      const float hy = 0.5f * (std::abs(dcy_dx) + std::abs(dcy_dy));
+      const float hx = 0.5f * footprint_scale_ * (std::abs(dcx_dx) + std::abs(dcx_dy));
+      const float hy = 0.5f * footprint_scale_ * (std::abs(dcy_dx) + std::abs(dcy_dy));
       const float bx0 = cx - hx, bx1 = cx + hx, by0 = cy - hy, by1 = cy + hy;
       if (bx1 <= lo || bx0 >= hi || by1 <= lo || by0 >= hi) continue;
       float albedo, coverage;

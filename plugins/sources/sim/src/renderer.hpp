@@ -22,18 +22,24 @@ namespace yolotag::sim {
 
 class Renderer {
  public:
-  Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene);
+  // optics_blur_px: sigma of the lens' point-spread function. It is applied where the scene
+  // has sharp detail — the printed sheets — by widening their area-sampling box to the same
+  // variance (box width sqrt(1 + 12 sigma^2) pixels); the room's textures are band-limited.
+  Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px = 0.0);
 
   // world_from_camera: the optical frame (x right, y down, z forward) in the world.
-  // bgr: CV_8UC3, (re)allocated to the lens size; depth: metres along each pixel's ray.
+  // bgr: CV_8UC3, (re)allocated to the lens size; depth: metres along each pixel's ray to the
+  // markers and occluders drawn there, +inf where only the room is seen (see distance()).
   void render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const;
+  // Distance along the ray of pixel (col, row) to what it sees, from render()'s depth buffer.
+  float distance(const Eigen::Isometry3d& world_from_camera, int col, int row, const std::vector<float>& depth) const;
 
   const CameraModel& lens() const { return lens_; }
   const RayTable& rays() const { return rays_; }
   const Scene& scene() const { return *scene_; }
 
  private:
-  void render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, float* depth) const;
+  void render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr) const;
   void render_marker(const SceneMarker& marker, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
                      float* depth) const;
   void render_occluder(const Occluder& occluder, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
@@ -47,6 +53,7 @@ class Renderer {
   CameraModel lens_;
   RayTable rays_;
   std::shared_ptr<const Scene> scene_;
+  float footprint_scale_ = 1.f;
   int blocks_x_ = 0, blocks_y_ = 0;
   std::vector<float> grid_rays_;  // xyz of the rays through the block corners
 };

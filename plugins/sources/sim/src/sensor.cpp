@@ -18,16 +18,18 @@ constexpr float kNoiseScale = 16.f;
 
 Sensor::Sensor(int width, int height, const SensorOptions& options)
     : options_(options), width_(width), height_(height) {
-  vignette_.resize(static_cast<std::size_t>(width) * height, 1.f);
-  if (options_.vignetting > 0.0) {
-    // Natural vignetting: cos^4-like fall-off, scaled so the corners lose `vignetting`.
-    const double cx = 0.5 * (width - 1), cy = 0.5 * (height - 1);
-    const double r_corner2 = cx * cx + cy * cy;
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r_corner2;
-        vignette_[static_cast<std::size_t>(y) * width + x] = static_cast<float>(1.0 - options_.vignetting * r2 * (1.0 - 0.3 * (1.0 - r2)));
-      }
+  // Vignetting as a separable fall-off vx(x) * vy(y), each 1 - a u^2 with u in [-1, 1], so
+  // that the corners lose `vignetting`; separable keeps the per-pixel work a multiply.
+  const double a = 1.0 - std::sqrt(1.0 - std::clamp(options_.vignetting, 0.0, 0.99));
+  col_gain_.resize(3 * static_cast<std::size_t>(width));
+  row_gain_.resize(height);
+  for (int x = 0; x < width; ++x) {
+    const double u = (x - 0.5 * (width - 1)) / (0.5 * (width - 1));
+    for (int c = 0; c < 3; ++c) col_gain_[3 * x + c] = static_cast<float>(1.0 - a * u * u);
+  }
+  for (int y = 0; y < height; ++y) {
+    const double v = (y - 0.5 * (height - 1)) / (0.5 * (height - 1));
+    row_gain_[y] = static_cast<float>(1.0 - a * v * v);
   }
   if (options_.read_noise > 0.0 || options_.shot_noise > 0.0) {
     noise_.resize(kNoiseSize);
@@ -35,8 +37,6 @@ Sensor::Sensor(int width, int height, const SensorOptions& options)
     std::normal_distribution<float> g(0.f, 1.f);
     for (auto& n : noise_) n = static_cast<std::int8_t>(std::clamp(std::lround(g(rng) * kNoiseScale), -127L, 127L));
   }
-  for (int i = 0; i < 256; ++i)
-    sigma_lut_[i] = static_cast<float>(std::sqrt(options_.read_noise * options_.read_noise + options_.shot_noise * i) / kNoiseScale);
 }
 
 void Sensor::apply(cv::Mat* bgr, double gain, std::uint64_t noise_seed) const {
@@ -46,28 +46,24 @@ void Sensor::apply(cv::Mat* bgr, double gain, std::uint64_t noise_seed) const {
   const bool scaled = options_.vignetting > 0.0 || std::abs(gain - 1.0) > 1e-6;
   if (noisy || scaled) {
     SplitMix64 rng(noise_seed);
-    const float g = static_cast<float>(gain);
+    const std::size_t n = 3 * static_cast<std::size_t>(width_);
+    const float read2 = static_cast<float>(options_.read_noise * options_.read_noise);
+    const float shot = static_cast<float>(options_.shot_noise);
+    const float* col = col_gain_.data();
     for (int y = 0; y < height_; ++y) {
       std::uint8_t* p = bgr->ptr<std::uint8_t>(y);
-      const float* vig = vignette_.data() + static_cast<std::size_t>(y) * width_;
+      const float ky = static_cast<float>(gain) * row_gain_[y];
       if (!noisy) {
-        for (int x = 0; x < width_; ++x) {
-          const float k = vig[x] * g;
-          for (int c = 0; c < 3; ++c) p[3 * x + c] = static_cast<std::uint8_t>(std::min(p[3 * x + c] * k + 0.5f, 255.f));
-        }
+        for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(std::min(p[i] * (col[i] * ky) + 0.5f, 255.f));
         continue;
       }
       // One random offset per row into the noise table (rows do not repeat each other).
-      const std::size_t n = 3 * static_cast<std::size_t>(width_);
+      // Noise sigma follows the signal: sqrt(read^2 + shot * value) (photon + read noise).
       const std::int8_t* nz = noise_.data() + (rng.next() % (kNoiseSize - n));
-      for (int x = 0; x < width_; ++x) {
-        const float k = vig[x] * g;
-        for (int c = 0; c < 3; ++c) {
-          const float v = p[3 * x + c] * k;
-          const int idx = std::min(static_cast<int>(v), 255);
-          const float noisy_v = v + sigma_lut_[idx] * nz[3 * x + c];
-          p[3 * x + c] = static_cast<std::uint8_t>(std::clamp(noisy_v + 0.5f, 0.f, 255.f));
-        }
+      for (std::size_t i = 0; i < n; ++i) {
+        const float v = p[i] * (col[i] * ky);
+        const float noisy_v = v + std::sqrt(read2 + shot * v) * (nz[i] * (1.f / kNoiseScale));
+        p[i] = static_cast<std::uint8_t>(std::min(std::max(noisy_v + 0.5f, 0.f), 255.f));
       }
     }
   }

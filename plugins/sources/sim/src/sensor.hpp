@@ -29,9 +29,9 @@ class Sensor {
  private:
   SensorOptions options_;
   int width_, height_;
-  std::vector<float> vignette_;    // per pixel, 1 at the centre
+  std::vector<float> col_gain_;     // vignetting per column, repeated for the 3 channels
+  std::vector<float> row_gain_;     // vignetting per row
   std::vector<std::int8_t> noise_;  // N(0, 1) * 16, drawn once; frames read it at random offsets
-  float sigma_lut_[256];
 };
 
 }  // namespace yolotag::sim

@@ -1,0 +1,111 @@
+// Render speed of the sim source, one thread, at the Bebop2's 856x480.
+//   build/bin/bench_sim --benchmark_min_time=2
+// FPS counters are frames per CPU second of this thread (what one core sustains).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "frame_generator.hpp"
+#include "motion_blur.hpp"
+#include "yolotag/geometry.hpp"
+
+namespace ys = yolotag::sim;
+
+namespace {
+
+struct World {
+  yolotag::CameraModel camera = yolotag::CameraModel::load_yaml(YOLOTAG_SOURCE_DIR "/pipelines/config/bebop2_camera.yaml");
+  yolotag::LandmarkMap map = yolotag::LandmarkMap::load_yaml(YOLOTAG_SOURCE_DIR "/pipelines/config/lab_wall_map.yaml");
+  Eigen::Isometry3d body_from_camera = [] {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = yolotag::link_from_optical();
+    t.translation() = Eigen::Vector3d(0.09, 0, 0);
+    return t;
+  }();
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+std::unique_ptr<ys::FrameGenerator> generator(const std::string& preset) {
+  ys::SimSettings s;
+  s.realism = ys::make_preset(preset);
+  return std::make_unique<ys::FrameGenerator>(world().camera, world().map, world().body_from_camera,
+                                              ys::make_spiral_eight(ys::EightShape{}, 0.4), s);
+}
+
+void set_fps(benchmark::State& state) {
+  state.counters["FPS"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// A whole frame as the source delivers it (render, blur, sensor, compression, ground truth),
+// cycling through the lap so that every view of the room counts.
+void BM_Frame(benchmark::State& state, const std::string& preset) {
+  auto gen = generator(preset);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    yolotag::Frame f = gen->frame(k);
+    benchmark::DoNotOptimize(f.image.data);
+    k = (k + 7) % gen->frame_count();
+  }
+  set_fps(state);
+}
+BENCHMARK_CAPTURE(BM_Frame, clean, std::string("clean"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Frame, paper, std::string("paper"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Frame, hard, std::string("hard"))->Unit(benchmark::kMillisecond);
+
+// The sharp render alone (room, markers, occluders).
+void BM_RenderSharp(benchmark::State& state) {
+  auto gen = generator("clean");
+  cv::Mat img;
+  std::vector<float> depth;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    gen->renderer().render(gen->world_from_camera(k / 30.0), &img, &depth);
+    benchmark::DoNotOptimize(img.data);
+    k = (k + 7) % gen->frame_count();
+  }
+  set_fps(state);
+}
+BENCHMARK(BM_RenderSharp)->Unit(benchmark::kMillisecond);
+
+// Motion blur of the paper preset's 8 ms exposure, on the same sharp frames.
+void BM_MotionBlur(benchmark::State& state) {
+  auto gen = generator("paper");
+  cv::Mat img, out;
+  std::vector<float> depth;
+  const double t = 7.0;
+  ys::ExposurePoses poses{gen->world_from_camera(t - 0.004), gen->world_from_camera(t), gen->world_from_camera(t + 0.004)};
+  gen->renderer().render(poses.mid, &img, &depth);
+  for (auto _ : state) {
+    ys::apply_motion_blur(img, depth, gen->renderer(), poses, &out);
+    benchmark::DoNotOptimize(out.data);
+  }
+  set_fps(state);
+}
+BENCHMARK(BM_MotionBlur)->Unit(benchmark::kMillisecond);
+
+// Sensor stages of the paper preset, each alone.
+void BM_Sensor(benchmark::State& state, ys::SensorOptions o) {
+  auto gen = generator("clean");
+  cv::Mat sharp, img;
+  std::vector<float> depth;
+  gen->renderer().render(gen->world_from_camera(7.0), &sharp, &depth);
+  ys::Sensor sensor(sharp.cols, sharp.rows, o);
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    sharp.copyTo(img);
+    sensor.apply(&img, 1.02, ++seed);
+    benchmark::DoNotOptimize(img.data);
+  }
+  set_fps(state);
+}
+BENCHMARK_CAPTURE(BM_Sensor, noise_vignetting, ys::SensorOptions{0.0, 0.25, 1.5, 0.04, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Sensor, optics_blur, ys::SensorOptions{0.5, 0.0, 0.0, 0.0, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Sensor, jpeg85, ys::SensorOptions{0.0, 0.0, 0.0, 0.0, 85})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

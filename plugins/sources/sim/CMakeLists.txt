@@ -34,6 +34,8 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_render_accuracy SOURCES tests/test_render_accuracy.cpp
                           LIBRARIES yolotag_sim_core apriltag::apriltag)
   add_dependencies(test_sim_render_accuracy yolotag_source_sim)
+  yolotag_add_plugin_test(test_sim_source SOURCES tests/test_sim_source.cpp)
+  add_dependencies(test_sim_source yolotag_source_sim)
 endif()
 
 # Render speed (not a test): build/bin/bench_sim

@@ -27,6 +27,8 @@ target_compile_options(yolotag_sim_core PRIVATE -Wall -Wextra -fno-math-errno)
 set_target_properties(yolotag_sim_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 yolotag_add_plugin(sim source SOURCES sim_source.cpp LIBRARIES yolotag_sim_core)
+# Never unloaded: exceptions thrown from configure() are destroyed by code in this library.
+target_link_options(yolotag_source_sim PRIVATE -Wl,-z,nodelete)
 
 if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_min_snap SOURCES tests/test_min_snap.cpp LIBRARIES yolotag_sim_core)

@@ -8,10 +8,7 @@ using namespace yolotag;
 namespace fs = std::filesystem;
 
 namespace {
-const PluginRegistry& registry() {
-  static const PluginRegistry r = test::registry_with_test_plugins();
-  return r;
-}
+const PluginRegistry& registry() { return test::shared_registry(); }
 const char* kPipeline =
     "name: demo\n"
     "camera: {calibration: cfg/bebop2_camera.yaml, mount: {xyz: [0.1, 0, 0], rpy_deg: [0, 5, 0]}}\n"

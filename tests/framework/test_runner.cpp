@@ -9,10 +9,7 @@ using namespace yolotag;
 namespace fs = std::filesystem;
 
 namespace {
-const PluginRegistry& registry() {
-  static const PluginRegistry r = test::registry_with_test_plugins();
-  return r;
-}
+const PluginRegistry& registry() { return test::shared_registry(); }
 PipelineConfig config(const std::string& yaml, const std::vector<Override>& overrides = {}) {
   return load_pipeline_text(yaml, "test.yaml", test::config_dir(), overrides, registry());
 }

@@ -22,6 +22,12 @@ inline PluginRegistry registry_with_test_plugins() {
   return r;
 }
 
+// One registry per test process (scanning loads every library once).
+inline const PluginRegistry& shared_registry() {
+  static const PluginRegistry r = registry_with_test_plugins();
+  return r;
+}
+
 // A fresh folder under the test's working directory.
 inline fs::path fresh_dir(const std::string& name) {
   fs::path d = fs::current_path() / "tmp" / name;

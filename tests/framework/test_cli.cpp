@@ -108,3 +108,20 @@ TEST(Cli, SigintMidRunLeavesEveryCsvRowWhole) {
   EXPECT_EQ(det_rows.size(), frames + 1) << "one detection per frame";
   for (const auto& row : det_rows) ASSERT_EQ(test::field_count(row), 12u) << row;
 }
+
+TEST(Cli, ProgressLineOnATerminalOnlyAndQuietHidesIt) {
+  const fs::path dir = test::fresh_dir("cli_progress");
+  test::write_file(dir / "p.yaml",
+                   "source: {plugin: test_source, count: 400, sleep_ms: 2}\nsinks: [{plugin: csv, path: out.csv}]\n");
+  const std::string run = run_cmd((dir / "p.yaml").string());
+  // `script` gives the command a pseudo-terminal, as a user's shell would.
+  auto tty = test::run_command("script -qec '" + run + "' /dev/null");
+  EXPECT_EQ(tty.exit_code, 0) << tty.output;
+  EXPECT_NE(tty.output.find("/400 frames"), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("ETA"), std::string::npos) << tty.output;
+  auto quiet = test::run_command("script -qec '" + run + " --quiet' /dev/null");
+  EXPECT_EQ(quiet.output.find("ETA"), std::string::npos) << quiet.output;
+  auto piped = test::run_command(run);  // not a terminal
+  EXPECT_EQ(piped.output.find("ETA"), std::string::npos) << piped.output;
+  EXPECT_NE(piped.output.find("400 frames in"), std::string::npos) << "the summary is always printed: " << piped.output;
+}

@@ -93,6 +93,11 @@ if(YOLOTAG_ROS_FOUND)
     ${YOLOTAG_ROS_LIB_console_bridge} ${YOLOTAG_ROS_LIB_boost_filesystem})
   # ROS 1 message headers do not compile as C++20 (std::allocator<void>::rebind).
   target_compile_features(yolotag_ros_deps INTERFACE cxx_std_17)
+  # Never unload a ROS plugin: roscpp keeps threads running after the last stage is gone
+  # (unloading libroscpp under them crashes), and exceptions thrown from a plugin carry
+  # destructor addresses inside it (the SDK's error types have inline destructors) that a
+  # catch after the library's unload would call.
+  target_link_options(yolotag_ros_deps INTERFACE "LINKER:-z,nodelete")
 
   set(_ros_common_dir ${CMAKE_CURRENT_LIST_DIR})
   add_library(yolotag_ros_common STATIC

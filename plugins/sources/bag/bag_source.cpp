@@ -82,7 +82,7 @@ void BagSource::configure(const Params& params, const StageContext& context) {
   if (image_topic_.empty()) throw ConfigError("image_topic", "must name a topic");
 
   try {
-    bag_.open(path.string(), rosbag::bagmode::Read);
+    bag_ = std::make_unique<rosbag::Bag>(path.string(), rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
     if (!params.get_bool("recover_truncated")) {
       throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read: " + e.what() +
@@ -90,7 +90,7 @@ void BagSource::configure(const Params& params, const StageContext& context) {
     }
     try {
       recovered_ = std::make_unique<RecoveredBag>(path);
-      bag_.open(recovered_->path().string(), rosbag::bagmode::Read);
+      bag_ = std::make_unique<rosbag::Bag>(recovered_->path().string(), rosbag::bagmode::Read);
     } catch (const std::exception& e2) {
       throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read (" + e.what() +
                                     ") and could not be recovered: " + e2.what());
@@ -99,7 +99,7 @@ void BagSource::configure(const Params& params, const StageContext& context) {
                  "); reading the messages before the damage from a reindexed copy");
   }
 
-  const BagInventory inventory(bag_);
+  const BagInventory inventory(*bag_);
   const TopicInfo* image = inventory.find(image_topic_);
   if (image == nullptr) {
     throw ConfigError("image_topic", "bag '" + bag_name_ + "' has no topic '" + image_topic_ +
@@ -148,10 +148,10 @@ void BagSource::configure(const Params& params, const StageContext& context) {
   const ros::Time t0 = ros1::to_ros_time(inventory.begin_s() + start);
   const ros::Time t1 = end ? ros1::to_ros_time(inventory.begin_s() + *end) : ros::TIME_MAX;
 
-  if (!gt_topic_.empty()) load_ground_truth(bag_, context);
-  if (!camera_info_topic_.empty()) load_camera_info(bag_, context);
+  if (!gt_topic_.empty()) load_ground_truth(*bag_, context);
+  if (!camera_info_topic_.empty()) load_camera_info(*bag_, context);
 
-  view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(image_topic_), t0, t1);
+  view_ = std::make_unique<rosbag::View>(*bag_, rosbag::TopicQuery(image_topic_), t0, t1);
   frame_count_ = view_->size();
   if (frame_count_ == 0) {
     throw ConfigError(params.has("end") ? "end" : "start",
@@ -290,7 +290,7 @@ std::optional<Frame> BagSource::next() {
 
 void BagSource::close() {
   view_.reset();
-  bag_.close();
+  bag_.reset();
   recovered_.reset();
 }
 

@@ -46,7 +46,7 @@ class BagSource : public Source {
   double rate_ = 0.0;
 
   std::unique_ptr<RecoveredBag> recovered_;  // set when the bag had to be reindexed
-  rosbag::Bag bag_;
+  std::unique_ptr<rosbag::Bag> bag_;
   std::unique_ptr<rosbag::View> view_;
   rosbag::View::iterator it_;
   std::size_t frame_count_ = 0;

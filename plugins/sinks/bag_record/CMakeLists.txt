@@ -18,3 +18,9 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_bag_record SOURCES tests/test_bag_record.cpp
                           LIBRARIES yolotag_bag_detections yolotag_ros_testing)
 endif()
+
+if(YOLOTAG_BUILD_TESTS)
+  yolotag_add_plugin_test(test_bag_roundtrip SOURCES tests/test_bag_roundtrip.cpp
+                          ${CMAKE_CURRENT_SOURCE_DIR}/../../sources/bag/tests/bag_fixtures.cpp
+                          LIBRARIES yolotag_ros_common)
+endif()

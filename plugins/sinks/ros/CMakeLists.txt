@@ -12,4 +12,7 @@ if(YOLOTAG_BUILD_TESTS)
   # Starts its own rosmaster on a free port; the lock keeps live-ROS tests from running
   # side by side on a 2-core CI machine, where their timeouts would get tight.
   set_tests_properties(test_ros_sink PROPERTIES RESOURCE_LOCK ros_master TIMEOUT 120)
+  yolotag_add_plugin_test(test_ros_no_master SOURCES tests/test_ros_no_master.cpp
+                          LIBRARIES yolotag_ros_testing)
+  set_tests_properties(test_ros_no_master PROPERTIES TIMEOUT 60)
 endif()

@@ -24,7 +24,7 @@ class BagRecordSink : public Sink {
     s.add_path("path").describe("the .bag file to write (replaced if it exists)");
     s.add_enum("images", {"raw", "png", "off"}, "raw")
         .describe("raw: sensor_msgs/Image (bgr8/mono8); png: sensor_msgs/CompressedImage, "
-                  "lossless and ~3x smaller, slower to write; off: no images");
+                  "lossless, smaller on camera images, slower to write; off: no images");
     s.add_string("image_topic", "/camera/image_raw")
         .describe("topic of the images (png: the same name; the bag source reads either)");
     s.add_string("camera_info_topic", "/camera/camera_info")

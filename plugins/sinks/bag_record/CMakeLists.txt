@@ -23,4 +23,12 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_bag_roundtrip SOURCES tests/test_bag_roundtrip.cpp
                           ${CMAKE_CURRENT_SOURCE_DIR}/../../sources/bag/tests/bag_fixtures.cpp
                           LIBRARIES yolotag_ros_common)
+  # Detector + solver poses through record and replay. libapriltag renders the markers; the
+  # test needs the apriltag and epnp plugins and reports SKIPPED (to CTest too) without them.
+  find_library(YOLOTAG_APRILTAG_LIB apriltag)
+  if(YOLOTAG_APRILTAG_LIB)
+    yolotag_add_plugin_test(test_bag_pose_roundtrip SOURCES tests/test_bag_pose_roundtrip.cpp
+                            tests/tag_frames.cpp LIBRARIES yolotag_ros_common ${YOLOTAG_APRILTAG_LIB})
+    set_tests_properties(test_bag_pose_roundtrip PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  endif()
 endif()

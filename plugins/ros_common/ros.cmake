@@ -93,10 +93,9 @@ if(YOLOTAG_ROS_FOUND)
     ${YOLOTAG_ROS_LIB_console_bridge} ${YOLOTAG_ROS_LIB_boost_filesystem})
   # ROS 1 message headers do not compile as C++20 (std::allocator<void>::rebind).
   target_compile_features(yolotag_ros_deps INTERFACE cxx_std_17)
-  # Never unload a ROS plugin: roscpp keeps threads running after the last stage is gone
-  # (unloading libroscpp under them crashes), and exceptions thrown from a plugin carry
-  # destructor addresses inside it (the SDK's error types have inline destructors) that a
-  # catch after the library's unload would call.
+  # Never unload a ROS plugin: roscpp keeps its threads (poll manager, XML-RPC server) running
+  # after the last stage is gone, and unloading libroscpp and the message code under them
+  # crashes the process at exit.
   target_link_options(yolotag_ros_deps INTERFACE "LINKER:-z,nodelete")
 
   set(_ros_common_dir ${CMAKE_CURRENT_LIST_DIR})

@@ -47,3 +47,8 @@ if(YOLOTAG_BUILD_TESTS AND benchmark_FOUND)
   target_link_libraries(bench_sim PRIVATE yolotag_sim_core benchmark::benchmark)
   target_compile_definitions(bench_sim PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Snapshots and path samples for the docs: build/bin/sim_snapshot --help
+add_executable(sim_snapshot tools/sim_snapshot.cpp)
+target_link_libraries(sim_snapshot PRIVATE yolotag_sim_core)
+target_compile_definitions(sim_snapshot PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

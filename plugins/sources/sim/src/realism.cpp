@@ -27,7 +27,7 @@ Realism make_preset(const std::string& name) {
     return r;
   }
   if (name == "hard") {
-    r.exposure_ms = 25.0;
+    r.exposure_ms = 20.0;
     r.read_noise = 5.0;
     r.shot_noise = 0.15;
     r.gain = 0.45;
@@ -37,7 +37,7 @@ Realism make_preset(const std::string& name) {
     r.optics_blur_px = 0.9;
     r.jpeg_quality = 50;
     r.occluders = 4;
-    r.vibration_deg = 0.5;
+    r.vibration_deg = 0.3;
     r.vibration_mm = 2.0;
     r.drop_probability = 0.08;
     return r;
@@ -53,7 +53,7 @@ const std::vector<RealismKnob>& realism_knobs() {
       {"gain", false, 0.05, 4, "exposure multiplier (< 1 = low light)", &Realism::gain, nullptr},
       {"gain_variation", false, 0, 0.9, "slow exposure/illumination drift, fraction", &Realism::gain_variation, nullptr},
       {"vignetting", false, 0, 0.9, "darkening at the image corners, fraction", &Realism::vignetting, nullptr},
-      {"illumination_gradient", false, 0, 5, "daylight from the x = min side, relative to the lamps",
+      {"illumination_gradient", false, 0, 0.95, "side light: brightness x(1 + g) at x = room_min .. x(1 - g) at room_max",
        &Realism::illumination_gradient, nullptr},
       {"optics_blur_px", false, 0, 5, "lens point-spread sigma, pixels", &Realism::optics_blur_px, nullptr},
       {"jpeg_quality", true, 0, 100, "compression artefacts: JPEG quality (0 = off)", nullptr, &Realism::jpeg_quality},

@@ -154,6 +154,11 @@ void build_mips(MipTexture* tex) {
 }  // namespace
 
 double Lighting::irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
+  const double side = std::clamp((gradient_mid_x - p.x()) / gradient_half_width, -1.0, 1.0);
+  return (1.0 + gradient * side) * lamps(p, n);
+}
+
+double Lighting::lamps(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
   double e = ambient;
   for (const auto& l : lights) {
     const Eigen::Vector3d d = l.position - p;
@@ -264,22 +269,13 @@ void Scene::build_lighting() {
   lighting_.ambient = 0.35;
   Lighting lamps_only = lighting_;
   lamps_only.ambient = 0.0;
-  const double lamp = lamps_only.irradiance(ref, ref_n);
+  const double lamp = lamps_only.lamps(ref, ref_n);
   for (auto& l : lighting_.lights) l.power *= (1.0 - lighting_.ambient) / std::max(lamp, 1e-9);
-  if (options_.illumination_gradient > 0.0) {
-    // Daylight through a window in the x = lo wall: a source outside the room on that side,
-    // so that irradiance falls off smoothly across the room (a left-to-right gradient).
-    const Eigen::Vector3d w(lo.x() - 6.0, ref.y() - 2.0, 1.8);
-    Lighting window;
-    window.ambient = 0.0;
-    window.lights.push_back({w, 1.0, false});
-    const double at_ref = window.irradiance(ref, ref_n);
-    lighting_.lights.push_back({w, options_.illumination_gradient / std::max(at_ref, 1e-9), false});
-    // Keep the reference at 1: the gradient changes the shape, not the exposure.
-    const double total = lighting_.irradiance(ref, ref_n);
-    lighting_.ambient /= total;
-    for (auto& l : lighting_.lights) l.power /= total;
-  }
+  // Daylight from the x = lo side (a window): irradiance scaled by 1 + g at x = lo, 1 - g at
+  // x = hi, linearly in between; 1 at the room's middle.
+  lighting_.gradient = std::clamp(options_.illumination_gradient, 0.0, 0.95);
+  lighting_.gradient_mid_x = 0.5 * (lo.x() + hi.x());
+  lighting_.gradient_half_width = 0.5 * (hi.x() - lo.x());
 }
 
 void Scene::bake_faces() {

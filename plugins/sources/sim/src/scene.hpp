@@ -54,7 +54,10 @@ struct Lighting {
   double ambient = 0.35;
   std::vector<PointLight> lights;
   Eigen::Vector3f tint_bgr{0.94f, 0.98f, 1.0f};  // slightly warm lamps
+  // Side light: irradiance x (1 + gradient * s), s = +1 at x = mid - half_width .. -1 at mid + half.
+  double gradient = 0.0, gradient_mid_x = 0.0, gradient_half_width = 1.0;
   double irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const;
+  double lamps(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const;  // without the side light
 };
 
 struct SceneMarker {
@@ -79,7 +82,7 @@ struct SceneOptions {
   Eigen::Vector3d room_hi{6.10, 6.00, 2.44};
   double marker_margin = 0.05;      // white paper beyond the black square, metres
   float black_albedo = 0.06f, white_albedo = 0.85f;
-  double illumination_gradient = 0.0;  // strength of a window light on the x = lo side (0 = none)
+  double illumination_gradient = 0.0;  // side light: +g at x = lo .. -g at x = hi (0 = none)
   int occluders = 0;                 // number of poles
   std::uint64_t occluder_seed = 0;
   std::uint32_t texture_seed = 0;    // varies the room's textures

@@ -27,18 +27,19 @@ inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float 
   const std::uint32_t wv = static_cast<std::uint32_t>((fv - iv) * 256.f);
   const std::uint32_t* p = level.texels.data() + static_cast<std::size_t>(iv) * w + iu;
 #if defined(__SSE2__)
-  // Four texels as 16-bit lanes; 8-bit weights keep every product below 2^16.
+  // Each row's two texels interleaved per channel as 16-bit lanes (a0 b0 a1 b1 ...), so one
+  // madd gives a*(256-wu) + b*wu for all four channels; the same again down the column.
   const __m128i zero = _mm_setzero_si128();
-  const __m128i top = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
-  const __m128i bot = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + w)), zero);
-  const __m128i wx = _mm_set_epi16(wu, wu, wu, wu, 256 - wu, 256 - wu, 256 - wu, 256 - wu);
-  __m128i t = _mm_mullo_epi16(top, wx);
-  __m128i b = _mm_mullo_epi16(bot, wx);
-  t = _mm_srli_epi16(_mm_add_epi16(t, _mm_srli_si128(t, 8)), 8);
-  b = _mm_srli_epi16(_mm_add_epi16(b, _mm_srli_si128(b, 8)), 8);
-  const __m128i r = _mm_srli_epi16(_mm_add_epi16(_mm_mullo_epi16(t, _mm_set1_epi16(256 - wv)),
-                                                 _mm_mullo_epi16(b, _mm_set1_epi16(wv))), 8);
-  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(r, r)));
+  const __m128i wx = _mm_set1_epi32(static_cast<int>((wu << 16) | (256u - wu)));
+  const __m128i wy = _mm_set1_epi32(static_cast<int>((wv << 16) | (256u - wv)));
+  const __m128i top = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  const __m128i bot = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p + w));
+  const __m128i t = _mm_madd_epi16(_mm_unpacklo_epi8(_mm_unpacklo_epi8(top, _mm_srli_si128(top, 4)), zero), wx);
+  const __m128i b = _mm_madd_epi16(_mm_unpacklo_epi8(_mm_unpacklo_epi8(bot, _mm_srli_si128(bot, 4)), zero), wx);
+  const __m128i tb = _mm_packs_epi32(_mm_srli_epi32(t, 8), _mm_srli_epi32(b, 8));  // t0..t3 b0..b3
+  const __m128i r = _mm_srli_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(tb, _mm_srli_si128(tb, 8)), wy), 8);
+  const __m128i r16 = _mm_packs_epi32(r, r);
+  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(r16, r16)));
 #else
   const std::uint32_t a = p[0], b = p[1], c = p[w], d = p[w + 1];
   const std::uint32_t m = 0x00ff00ffu;

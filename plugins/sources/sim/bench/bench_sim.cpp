@@ -102,9 +102,8 @@ void BM_Sensor(benchmark::State& state, ys::SensorOptions o) {
   }
   set_fps(state);
 }
-BENCHMARK_CAPTURE(BM_Sensor, noise_vignetting, ys::SensorOptions{0.0, 0.25, 1.5, 0.04, 0})->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Sensor, optics_blur, ys::SensorOptions{0.5, 0.0, 0.0, 0.0, 0})->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Sensor, jpeg85, ys::SensorOptions{0.0, 0.0, 0.0, 0.0, 85})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Sensor, noise_vignetting, ys::SensorOptions{0.25, 1.5, 0.04, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Sensor, jpeg85, ys::SensorOptions{0.0, 0.0, 0.0, 85})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

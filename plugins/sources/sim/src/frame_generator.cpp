@@ -31,7 +31,6 @@ FrameGenerator::FrameGenerator(const CameraModel& calibrated, const LandmarkMap&
   scene_ = std::make_shared<Scene>(settings_.scene, map);
   renderer_ = std::make_unique<Renderer>(rendering_lens(calibrated, r.distortion_scale), scene_, r.optics_blur_px);
   SensorOptions so;
-  so.optics_blur_px = 0.0;  // the renderer applies the lens PSF (see Renderer)
   so.vignetting = r.vignetting;
   so.read_noise = r.read_noise;
   so.shot_noise = r.shot_noise;

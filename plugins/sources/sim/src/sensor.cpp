@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "random.hpp"
 
@@ -40,8 +39,6 @@ Sensor::Sensor(int width, int height, const SensorOptions& options)
 }
 
 void Sensor::apply(cv::Mat* bgr, double gain, std::uint64_t noise_seed) const {
-  if (options_.optics_blur_px > 0.0) cv::GaussianBlur(*bgr, *bgr, cv::Size(0, 0), options_.optics_blur_px);
-
   const bool noisy = !noise_.empty();
   const bool scaled = options_.vignetting > 0.0 || std::abs(gain - 1.0) > 1e-6;
   if (noisy || scaled) {

@@ -1,7 +1,7 @@
 #pragma once
-// The camera after the optics: lens blur (point-spread function), exposure gain and
-// vignetting, signal-dependent sensor noise, and compression artefacts (JPEG round trip,
-// standing in for the Bebop2's H.264 stream).
+// The camera after the optics: exposure gain and vignetting, signal-dependent sensor noise,
+// and compression artefacts (JPEG round trip, standing in for the Bebop2's H.264 stream).
+// The lens' point-spread function is applied by the renderer (see Renderer).
 
 #include <cstdint>
 #include <vector>
@@ -11,7 +11,6 @@
 namespace yolotag::sim {
 
 struct SensorOptions {
-  double optics_blur_px = 0.0;  // Gaussian PSF sigma, pixels (0 = ideal optics)
   double vignetting = 0.0;      // fractional darkening at the image corners
   double read_noise = 0.0;      // sigma of the signal-independent noise, grey levels
   double shot_noise = 0.0;      // noise variance per grey level of signal (photon noise)

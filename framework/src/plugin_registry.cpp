@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace yolotag {
@@ -65,8 +67,10 @@ void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
       continue;
     }
     std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
       if (entry.path().extension() == ".so") files.push_back(entry.path());
+      if (entry.path().extension() == ".skipped") read_skip_note(entry.path());
+    }
     std::sort(files.begin(), files.end());  // deterministic: name order
     for (const auto& file : files) {
       try {
@@ -79,6 +83,21 @@ void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
       }
     }
     ++priority;
+  }
+}
+
+void PluginRegistry::read_skip_note(const fs::path& file) {
+  // yolotag_<kind>_<name>.skipped
+  const std::string stem = file.stem().string();
+  static const char* kinds[] = {"source", "detector", "solver", "filter", "sink"};
+  for (const char* kind : kinds) {
+    const std::string prefix = std::string("yolotag_") + kind + "_";
+    if (stem.rfind(prefix, 0) != 0) continue;
+    std::ifstream in(file);
+    std::string note((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    while (!note.empty() && (note.back() == '\n' || note.back() == ' ')) note.pop_back();
+    skipped_.emplace_back(stem.substr(prefix.size()), note);
+    return;
   }
 }
 
@@ -118,6 +137,9 @@ std::shared_ptr<const PluginLibrary> PluginRegistry::get(PluginKind kind, const 
     if (ambiguous_name == name) throw UnknownPluginError("plugin '" + name + "' is ambiguous: " + message);
   auto lib = find(name);
   if (lib && lib->kind() == kind) return lib;
+  if (!lib)
+    for (const auto& [skipped_name, note] : skipped_)
+      if (skipped_name == name) throw UnknownPluginError(note);
   std::ostringstream msg;
   if (lib) {
     msg << "plugin '" << name << "' is a " << to_string(lib->kind()) << ", not a " << to_string(kind);

@@ -169,13 +169,17 @@ class Progress {
 
 RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
   // ---- configure: outputs first, the source (which may open a device) last ----
+  // The source comes before the stages that use the camera, because it may carry its own
+  // calibration (a bag's camera_info), which then replaces the pipeline's for them.
   Stages st;
+  PipelineConfig effective = config;
   try {
     for (const auto& s : config.sinks) st.sinks.push_back(configure_stage<Sink>(config, s, &st));
-    if (config.filter) st.filter = configure_stage<Filter>(config, *config.filter, &st);
-    if (config.solver) st.solver = configure_stage<Solver>(config, *config.solver, &st);
-    if (config.detector) st.detector = configure_stage<Detector>(config, *config.detector, &st);
     st.source = configure_stage<Source>(config, config.source, &st);
+    if (auto camera = st.source->camera_model()) effective.camera = std::move(camera);
+    if (config.filter) st.filter = configure_stage<Filter>(effective, *config.filter, &st);
+    if (config.solver) st.solver = configure_stage<Solver>(effective, *config.solver, &st);
+    if (config.detector) st.detector = configure_stage<Detector>(effective, *config.detector, &st);
   } catch (...) {
     close_quietly(st.configured);
     throw;
@@ -330,7 +334,20 @@ RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
     }
   });
 
+  // Wakes a live source blocked in next() when a stop is requested.
+  std::atomic<bool> finished{false};
+  std::thread interrupter([&] {
+    while (!finished.load()) {
+      if (options.stop && options.stop->load()) {
+        st.source->interrupt();
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
   for (auto& t : threads) t.join();
+  finished = true;
+  interrupter.join();
   progress.finish();
 
   RunStats stats;

@@ -153,3 +153,16 @@ TEST(PluginLoader, SearchPathOrder) {
   EXPECT_EQ(path[3].filename(), "plugins");  // beside libyolotag: the build tree here
   EXPECT_NE(path[3].string().find("lib/yolotag/plugins"), std::string::npos);
 }
+
+TEST(PluginLoader, APluginTheBuildSkippedIsExplainedByItsNote) {
+  const fs::path dir = test::fresh_dir("skipped");
+  test::write_file(dir / "yolotag_source_bag.skipped", "plugin 'bag' (source) was not built: it needs ROS 1\n");
+  PluginRegistry r;
+  r.scan({dir});
+  try {
+    r.get(PluginKind::kSource, "bag");
+    FAIL() << "no error";
+  } catch (const UnknownPluginError& e) {
+    EXPECT_EQ(std::string(e.what()), "plugin 'bag' (source) was not built: it needs ROS 1");
+  }
+}

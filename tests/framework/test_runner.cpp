@@ -130,3 +130,37 @@ TEST(Runner, StatsNameEveryStageWithLatencies) {
   EXPECT_NE(json.find("\"frames\": 500"), std::string::npos) << json;
   EXPECT_NE(json.find("\"detector\": {\"plugin\": \"test_detector\""), std::string::npos) << json;
 }
+
+TEST(Runner, StopWakesALiveSourceBlockedInNext) {
+  const fs::path dir = test::fresh_dir("runner_interrupt");
+  const fs::path ready = dir / "ready";
+  std::atomic<bool> stop{false};
+  RunOptions options;
+  options.stop = &stop;
+  std::thread stopper([&] {
+    while (!fs::exists(ready)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    stop = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  // After 20 frames the source blocks forever unless interrupt() wakes it.
+  RunStats stats = run_pipeline(config("source: {plugin: test_source, count: 20, live: true, block_at_end: true, "
+                                       "ready_after: 20, ready_file: " + ready.string() + "}\n"
+                                       "sinks: [{plugin: csv, path: " + (dir / "p.csv").string() + "}]\n"),
+                                options);
+  stopper.join();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(stats.error, "");
+  EXPECT_GE(stats.frames + stats.dropped, 20u);
+}
+
+TEST(Runner, ASourcesOwnCalibrationReplacesThePipelinesForLaterStages) {
+  const fs::path dir = test::fresh_dir("runner_own_camera");
+  const std::string det = (dir / "d.csv").string();
+  const std::string base = "camera: {calibration: bebop2_camera.yaml}\n"
+                           "detector: {plugin: test_detector, confidence_is_camera_width: true}\n"
+                           "sinks: [{plugin: csv, path: " + (dir / "p.csv").string() + ", detections_path: " + det + "}]\n";
+  run_pipeline(config(base + "source: {plugin: test_source, count: 1}\n"), RunOptions{});
+  EXPECT_NE(test::read_file(det).find(",0.8560,"), std::string::npos) << "pipeline camera: 856 px wide";
+  run_pipeline(config(base + "source: {plugin: test_source, count: 1, own_camera_width: 640}\n"), RunOptions{});
+  EXPECT_NE(test::read_file(det).find(",0.6400,"), std::string::npos) << "the source's camera: 640 px wide";
+}

@@ -17,7 +17,7 @@
 namespace yolotag {
 
 // Bump on any change to the descriptor, the stage interfaces or the data types they pass.
-constexpr std::uint32_t kAbiVersion = 1;
+constexpr std::uint32_t kAbiVersion = 2;
 
 // What a stage needs from the pipeline's static world; checked during validation.
 enum PluginNeeds : std::uint32_t { kNeedsNothing = 0, kNeedsCamera = 1u << 0, kNeedsMap = 1u << 1 };

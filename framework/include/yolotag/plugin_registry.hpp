@@ -44,9 +44,11 @@ class PluginRegistry {
   std::vector<std::shared_ptr<const PluginLibrary>> shadowed() const;
   std::vector<std::string> names(PluginKind kind) const;
   const std::vector<PluginLoadFailure>& failures() const { return failures_; }
+  const std::vector<std::pair<std::string, std::string>>& skipped() const { return skipped_; }
   const std::vector<std::filesystem::path>& scanned_dirs() const { return dirs_; }
 
  private:
+  void read_skip_note(const std::filesystem::path& file);
   struct Entry {
     std::shared_ptr<const PluginLibrary> library;
     int priority;
@@ -55,6 +57,9 @@ class PluginRegistry {
   std::vector<Entry> shadowed_;  // same name, later directory
   std::vector<PluginLoadFailure> failures_;
   std::vector<std::pair<std::string, std::string>> ambiguous_;  // name, error message
+  // Plugins the build skipped (a `yolotag_<kind>_<name>.skipped` note beside the libraries,
+  // e.g. ROS plugins on a machine without ROS): name, the note's text.
+  std::vector<std::pair<std::string, std::string>> skipped_;
   std::vector<std::filesystem::path> dirs_;
 };
 

@@ -20,10 +20,10 @@ struct RunOptions {
   std::size_t queue_capacity = 8;           // frames between two offline stages
 };
 
-// Creates and configures every stage (sinks first, the source last, so that no device opens
-// before the outputs are ready), then runs. Throws ConfigError when a stage rejects its
-// configuration; a failure while running is reported in RunStats::error instead, after
-// everything produced before it has reached the sinks.
+// Creates and configures every stage (sinks first, so that no device opens before the outputs
+// are ready; then the source, whose own calibration, if any, the later stages get), then runs.
+// Throws ConfigError when a stage rejects its configuration; a failure while running is
+// reported in RunStats::error instead, after everything produced before it reached the sinks.
 RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options);
 
 }  // namespace yolotag

@@ -1,6 +1,8 @@
 #pragma once
+#include <memory>
 #include <optional>
 
+#include "yolotag/camera_model.hpp"
 #include "yolotag/frame.hpp"
 #include "yolotag/stage.hpp"
 
@@ -17,6 +19,12 @@ class Source : public Stage {
   virtual bool is_live() const { return false; }
   // Total frames when known in advance (progress and ETA); nullopt otherwise.
   virtual std::optional<std::size_t> frame_count() const { return std::nullopt; }
+  // A calibration the input itself carries (a bag's camera_info), known after configure().
+  // When set, it replaces the pipeline's `camera:` model for every stage after the source.
+  virtual std::shared_ptr<const CameraModel> camera_model() const { return nullptr; }
+  // Called from another thread when the run is asked to stop (Ctrl-C): a source blocked in
+  // next() waiting for a live frame should return nullopt soon after. Must be thread-safe.
+  virtual void interrupt() {}
 };
 
 }  // namespace yolotag

@@ -213,7 +213,7 @@ void BagSource::load_camera_info(const rosbag::Bag& bag, const StageContext& con
           << b.height() << ", fx " << b.fx() << ", fy " << b.fy() << ", cx " << b.cx() << ", cy "
           << b.cy() << ") differs from the pipeline's camera (" << a.width() << "x" << a.height()
           << ", fx " << a.fx() << ", fy " << a.fy() << ", cx " << a.cx() << ", cy " << a.cy()
-          << "); the other stages use the pipeline's";
+          << "); the bag's calibration is used by every later stage";
       context.warn(msg.str());
     }
   }

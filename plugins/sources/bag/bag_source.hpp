@@ -27,7 +27,7 @@ class BagSource : public Source {
 
   // The calibration read from camera_info_topic, null without one. The runtime has no way
   // yet to hand a source's calibration to the other stages (see README.md).
-  std::shared_ptr<const CameraModel> camera_model() const { return camera_; }
+  std::shared_ptr<const CameraModel> camera_model() const override { return camera_; }
 
  private:
   std::string where(const std::string& topic) const;  // "bag 'x.bag', topic '/cam'"

@@ -70,11 +70,20 @@ class RosImageSource : public Source {
 
   bool is_live() const override { return true; }
 
+  void interrupt() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      interrupted_ = true;
+    }
+    cv_.notify_all();
+  }
+
   std::optional<Frame> next() override {
     std::unique_lock<std::mutex> lock(mutex_);
     const double timeout = received_ == 0 ? first_timeout_ : idle_timeout_;
     const bool got = cv_.wait_for(lock, std::chrono::duration<double>(timeout),
-                                  [this] { return pending_image_ || pending_compressed_; });
+                                  [this] { return pending_image_ || pending_compressed_ || interrupted_; });
+    if (interrupted_) return std::nullopt;  // Ctrl-C: end the stream now, not at the next image
     if (!got) {
       if (received_ == 0) {
         throw StageError(stage_, "no image on topic '" + topic_ + "' within " +
@@ -135,6 +144,7 @@ class RosImageSource : public Source {
 
   std::mutex mutex_;
   std::condition_variable cv_;
+  bool interrupted_ = false;  // guarded by mutex_
   sensor_msgs::ImageConstPtr pending_image_;
   sensor_msgs::CompressedImageConstPtr pending_compressed_;
   std::uint64_t pending_seq_ = 0, received_ = 0;

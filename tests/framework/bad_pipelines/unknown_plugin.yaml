@@ -1,4 +1,4 @@
-# expect: unknown_plugin.yaml:4:11: source.plugin: unknown source plugin 'camra'; available sources: camera
+# expect: unknown_plugin.yaml:4:11: source.plugin: unknown source plugin 'camra'; available sources:
 # expect: (did you mean 'camera'?)
 source:
   plugin: camra

@@ -21,11 +21,13 @@ class TestDetector final : public Detector {
     s.add("model", ParamType::kPath).optional().existing().describe("a path that must exist");
     s.add_string("label", "x").describe("a string");
     s.add_double("sleep_ms", 0.0).range(0, 10000).describe("simulated work per frame");
+    s.add_bool("confidence_is_camera_width", false).describe("report the camera model's width / 1000 as confidence");
     return s;
   }
-  void configure(const Params& p, const StageContext&) override {
+  void configure(const Params& p, const StageContext& c) override {
     threshold_ = p.get_double("threshold");
     sleep_ms_ = p.get_double("sleep_ms");
+    if (p.get_bool("confidence_is_camera_width")) threshold_ = c.camera ? c.camera->width() / 1000.0 : 0.0;
   }
   std::vector<Detection> detect(const Frame& f) override {
     if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));

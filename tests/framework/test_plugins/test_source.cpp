@@ -1,6 +1,8 @@
 // Test source: `count` synthetic frames with an optional ground-truth pose, optionally live, slow
 // or failing at a given frame. Lets runner tests control timing and failures exactly.
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <fstream>
 #include <thread>
 
@@ -26,6 +28,8 @@ class TestSource final : public Source {
     s.add_enum("pattern", {"index", "zeros"}, "index").describe("image content");
     s.add_string("ready_file", "").describe("create this file once `ready_after` frames are out (lets tests interrupt mid-run without guessing at timing)");
     s.add_int("ready_after", 100).at_least(0).describe("see ready_file");
+    s.add_bool("block_at_end", false).describe("after `count` frames, block in next() until interrupt()");
+    s.add_int("own_camera_width", 0).at_least(0).describe("report a calibration of this width (0: none)");
     return s;
   }
   void configure(const Params& p, const StageContext&) override {
@@ -40,9 +44,27 @@ class TestSource final : public Source {
     index_pattern_ = p.get_string("pattern") == "index";
     ready_file_ = p.get_string("ready_file");
     ready_after_ = p.get_int("ready_after");
+    block_at_end_ = p.get_bool("block_at_end");
+    if (const auto w = p.get_int("own_camera_width"); w > 0)
+      camera_ = std::make_shared<CameraModel>(int(w), 10, cv::Matx33d(100, 0, 5, 0, 100, 5, 0, 0, 1),
+                                              std::array<double, 5>{});
+  }
+  std::shared_ptr<const CameraModel> camera_model() const override { return camera_; }
+  void interrupt() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      interrupted_ = true;
+    }
+    wake_.notify_all();
   }
   std::optional<Frame> next() override {
-    if (i_ >= count_) return std::nullopt;
+    if (i_ >= count_) {
+      if (block_at_end_) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return interrupted_; });
+      }
+      return std::nullopt;
+    }
     if (i_ == fail_at_) throw StageError("source", "test source: simulated damage at frame " + std::to_string(i_));
     if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
     Frame f;
@@ -64,6 +86,10 @@ class TestSource final : public Source {
  private:
   std::int64_t count_ = 0, i_ = 0, fail_at_ = -1, ready_after_ = 100;
   std::string ready_file_;
+  bool block_at_end_ = false, interrupted_ = false;
+  std::shared_ptr<const CameraModel> camera_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
   double fps_ = 30, sleep_ms_ = 0;
   int w_ = 8, h_ = 8;
   bool gt_ = true, live_ = false, index_pattern_ = true;

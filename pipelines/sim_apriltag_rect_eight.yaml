@@ -1,7 +1,8 @@
-# The classic path on the simulated rectangular eight (straight segments, sharp turns, constant speed): libapriltag finds the
-# markers, EPnP over all markers, 2nd-order Butterworth.
-# Variants: sim_apriltag_rect_eight.yaml (epnp + butterworth), _ippe (ippe + butterworth),
-# _none (epnp, no filter).
+# The classic path (the paper's method without the learned detector) on the simulated Bebop2
+# flying the rectangular eight (straight segments, sharp turns, constant speed):
+# libapriltag finds the markers; EPnP over all markers' corners, then a 2nd-order Butterworth.
+# Variants: sim_apriltag_rect_eight.yaml (epnp + butterworth), sim_apriltag_rect_eight_ippe.yaml,
+# sim_apriltag_rect_eight_none.yaml (no filter).
 #   yolotag-run pipelines/sim_apriltag_rect_eight.yaml
 #   yolotag-run pipelines/sim_apriltag_rect_eight.yaml --set source.seed=3 --set source.preset=hard
 camera:
@@ -13,5 +14,7 @@ detector: {plugin: apriltag, family: tag36h11, decimate: 2, threads: 2}
 solver:   {plugin: epnp}
 filter:   {plugin: butterworth, order: 2, cutoff_hz: 2.0}
 sinks:
-  - {plugin: csv, path: ../out/sim_apriltag_rect_eight/poses.csv, detections_path: ../out/sim_apriltag_rect_eight/detections.csv,
-     gt_markers_path: ../out/sim_apriltag_rect_eight/gt_markers.csv}
+  - plugin: csv
+    path: ../out/sim_apriltag_rect_eight/poses.csv
+    detections_path: ../out/sim_apriltag_rect_eight/detections.csv
+    gt_markers_path: ../out/sim_apriltag_rect_eight/gt_markers.csv

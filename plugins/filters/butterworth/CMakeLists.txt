@@ -11,3 +11,7 @@ if(YOLOTAG_BUILD_TESTS)
                           LIBRARIES yolotag_butterworth_core)
   yolotag_add_plugin_test(test_butterworth_filter SOURCES tests/test_butterworth_filter.cpp)
 endif()
+
+# A tool, not a test: re-filters a csv sink pose file with any filter plugin.
+add_executable(refilter_csv tools/refilter_csv.cpp)
+target_link_libraries(refilter_csv PRIVATE yolotag)

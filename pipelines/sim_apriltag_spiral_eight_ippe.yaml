@@ -13,7 +13,10 @@ map: config/lab_wall_map.yaml
 source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0}
 detector: {plugin: apriltag, family: tag36h11, decimate: 2, threads: 2}
 solver:   {plugin: ippe}
-filter:   {plugin: butterworth, order: 2, cutoff_hz: 2.0}
+# Causal, as on the drone: 4 Hz keeps the lag (~2 cm at 0.4 m/s) inside the error budget
+# (docs/results.md has the sweep). Offline, --set filter.mode=zero_phase --set
+# filter.cutoff_hz=2 removes the lag: ATE about a third.
+filter:   {plugin: butterworth, order: 2, cutoff_hz: 4.0}
 sinks:
   - plugin: csv
     path: ../out/sim_apriltag_spiral_eight_ippe/poses.csv

@@ -1,0 +1,49 @@
+# Evaluation: the metrics library (no dependency on the plugin runtime), yolotag-eval and
+# yolotag-ab, and the plotting scripts they call.
+
+add_library(yolotag_eval STATIC
+  src/errors.cpp
+  src/trajectory.cpp
+  src/csv_table.cpp
+  src/trajectory_io.cpp
+  src/pairing.cpp
+  src/alignment.cpp
+  src/hausdorff.cpp
+  src/frechet.cpp
+  src/pose_metrics.cpp
+  src/detection_metrics.cpp
+  src/json_writer.cpp
+  src/evaluate.cpp
+  src/bootstrap.cpp
+)
+target_include_directories(yolotag_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(yolotag_eval PUBLIC Eigen3::Eigen)
+target_compile_options(yolotag_eval PRIVATE -Wall -Wextra)
+
+# The plotting scripts go where the tools look for them: <prefix>/share/yolotag/plots, i.e.
+# ../share/yolotag/plots next to bin/ (build tree and install tree alike).
+set(YOLOTAG_EVAL_PLOTS plots/yolotag_plots.py plots/plot_eval.py plots/plot_ab.py)
+foreach(script ${YOLOTAG_EVAL_PLOTS})
+  configure_file(${script} ${CMAKE_BINARY_DIR}/share/yolotag/${script} COPYONLY)
+endforeach()
+install(FILES ${YOLOTAG_EVAL_PLOTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/yolotag/plots)
+
+add_library(yolotag_ab_lib STATIC
+  tools/plot_runner.cpp
+  tools/ab_options.cpp
+  tools/subprocess.cpp
+  tools/run_stats_json.cpp
+)
+target_include_directories(yolotag_ab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(yolotag_ab_lib PUBLIC yolotag_eval PRIVATE yaml-cpp)
+target_compile_options(yolotag_ab_lib PRIVATE -Wall -Wextra)
+
+add_executable(yolotag-eval tools/yolotag_eval_main.cpp)
+target_link_libraries(yolotag-eval PRIVATE yolotag_eval yolotag_ab_lib)
+target_compile_options(yolotag-eval PRIVATE -Wall -Wextra)
+
+add_executable(yolotag-ab tools/yolotag_ab_main.cpp tools/ab_report.cpp)
+target_link_libraries(yolotag-ab PRIVATE yolotag_eval yolotag_ab_lib yaml-cpp)
+target_compile_options(yolotag-ab PRIVATE -Wall -Wextra)
+
+install(TARGETS yolotag-eval yolotag-ab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

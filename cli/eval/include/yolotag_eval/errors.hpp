@@ -1,0 +1,30 @@
+#pragma once
+// Errors of the evaluation library. Every message names the file and line (where there is
+// one) and the broken rule, so a user can fix the input without reading our code.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace yolotag::eval {
+
+// A trajectory, detection or statistics file that cannot be used as it is.
+class InputError : public std::runtime_error {
+ public:
+  // "est.csv:17: column 'x' is not a number: 'abc'"; line 0 leaves the line out.
+  InputError(const std::string& file, std::size_t line, const std::string& message);
+  const std::string& file() const { return file_; }
+  std::size_t line() const { return line_; }
+
+ private:
+  std::string file_;
+  std::size_t line_;
+};
+
+// Arguments that make no sense together (mismatched lengths, too few samples to align).
+class EvalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace yolotag::eval

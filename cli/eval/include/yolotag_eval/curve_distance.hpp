@@ -7,10 +7,12 @@
 //   pseudo-random visiting order, the algorithm of scipy.spatial.distance.directed_hausdorff.
 // Discrete Fréchet (Eiter & Mannila 1994): the smallest, over all monotone couplings of the
 //   two sequences that start at (0, 0) and end at (n-1, m-1), of the largest distance of a
-//   coupled pair. Dynamic programme with O(n m) time in the worst case and O(min(n, m))
-//   memory (one row over the shorter sequence). Cells whose value exceeds the value of a
-//   greedy coupling (an upper bound of the answer) cannot lie on an optimal coupling; rows
-//   skip them, which keeps close curves near-linear without changing the result.
+//   coupled pair. Dynamic programme in O(min(n, m)) memory (one row over the shorter
+//   sequence) and O(n m) time in the worst case. It runs restricted to cells whose value
+//   stays below a threshold eps (cells above it cannot lie on a coupling better than eps);
+//   eps starts just above a lower bound (the end points' distances) and doubles until a
+//   coupling exists, never beyond the value of a known coupling (at most 11 passes). The
+//   result is exact; close curves (the usual case) cost near n times the band width.
 //
 // 2-D variants: pass points with z = 0 (see flatten_xy).
 

@@ -1,0 +1,39 @@
+# Tests of the evaluation library and tools (cli/eval). Plain GTest executables: the metrics
+# do not need the plugin runtime.
+
+set(eval_tests
+  test_trajectory_io
+  test_pairing
+  test_alignment
+  test_curve_distance
+  test_pose_metrics
+  test_detection_metrics
+  test_evaluate
+  test_bootstrap
+  test_ab_options
+)
+foreach(t ${eval_tests})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE yolotag_eval GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE YOLOTAG_EVAL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME eval.${t} COMMAND ${t})
+  set_tests_properties(eval.${t} PROPERTIES TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+target_link_libraries(test_ab_options PRIVATE yolotag_ab_lib)
+
+# The memory bound of the Fréchet distance on 100,000-point trajectories: this executable
+# counts every heap allocation (it replaces operator new), so it stays on its own.
+add_executable(test_frechet_memory test_frechet_memory.cpp)
+target_link_libraries(test_frechet_memory PRIVATE yolotag_eval GTest::gtest GTest::gtest_main)
+add_test(NAME eval.test_frechet_memory COMMAND test_frechet_memory)
+set_tests_properties(eval.test_frechet_memory PROPERTIES TIMEOUT 120)
+
+# The command-line tools as users call them.
+add_executable(test_eval_cli test_eval_cli.cpp)
+target_link_libraries(test_eval_cli PRIVATE yolotag_eval yolotag_ab_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_eval_cli PRIVATE
+  YOLOTAG_EVAL_BIN="$<TARGET_FILE:yolotag-eval>" YOLOTAG_AB_BIN="$<TARGET_FILE:yolotag-ab>"
+  YOLOTAG_EVAL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(test_eval_cli yolotag-eval yolotag-ab)
+add_test(NAME eval.test_eval_cli COMMAND test_eval_cli)
+set_tests_properties(eval.test_eval_cli PROPERTIES TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

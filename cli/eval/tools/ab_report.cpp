@@ -169,8 +169,9 @@ std::string markdown_table(const std::vector<ConfigRecord>& configs, const AbOpt
   }
   o << "\nalign " << to_string(options.eval.align) << ", pairing " << to_string(options.eval.pairing.mode);
   if (with_std) o << "; mean ± std over " << options.repeat << " seeds";
-  o << "; Δ: paired moving-block bootstrap (block " << options.bootstrap.block << " frames, "
-    << options.bootstrap.resamples << " resamples) over per-frame 3-D errors.\n";
+  o << "; Δ: paired moving-block bootstrap over per-frame 3-D errors (block "
+    << (options.bootstrap.block == 0 ? std::string("length from the data") : std::to_string(options.bootstrap.block) + " frames")
+    << ", " << options.bootstrap.resamples << " resamples).\n";
   return o.str();
 }
 
@@ -210,7 +211,7 @@ std::string results_json(const std::vector<ConfigRecord>& configs, const AbOptio
     } else {
       w.begin_object().field("status", c.vs_reference->status);
       if (const auto& b = c.vs_reference->ate_3d) {
-        w.field("n_pairs", b->n).field("rmse_reference", b->rmse_a).field("rmse", b->rmse_b)
+        w.field("n_pairs", b->n).field("block", b->block).field("rmse_reference", b->rmse_a).field("rmse", b->rmse_b)
             .field("diff", b->diff).field("ci_low", b->ci_low).field("ci_high", b->ci_high)
             .field("p_value", b->p_value).field("significant", b->significant);
       }

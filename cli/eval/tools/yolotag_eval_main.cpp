@@ -129,7 +129,8 @@ int run(const Args& a) {
       write_curves_csv(r, c);
     }
     std::vector<std::string> args{"--pairs", pairs.string(), "--curves", curves.string(), "--out",
-                                  a.plot_dir->string(), "--title", fs::path(a.files[0]).filename().string()};
+                                  a.plot_dir->string(), "--title", fs::path(a.files[0]).filename().string(),
+                                  "--align", to_string(a.eval.align)};
     if (a.map) args.insert(args.end(), {"--map", a.map->string()});
     if (run_plot_script("plot_eval.py", args, *a.plot_dir / "plot.log") && !a.json)
       std::cout << "plots: " << (*a.plot_dir / "xy.png").string() << ", " << (*a.plot_dir / "error.png").string() << "\n";

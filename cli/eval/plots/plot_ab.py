@@ -7,7 +7,8 @@
   filter_<raw>__<filtered>.png   for each pair of configurations that differ only in the
                   filter: spectrum of x, y, z before/after (the paper's Fig. 3) and the
                   filter's measured Bode magnitude and phase (cross-spectral estimate
-                  H = P_raw,filtered / P_raw,raw, drawn where the coherence is >= 0.5)
+                  H = P_uy / P_uu with u = raw - gt, y = filtered - gt, drawn where the
+                  coherence is >= 0.5), with a butterworth filter's design response
 
     plot_ab.py --results OUT/results.json --out OUT
 """
@@ -105,11 +106,33 @@ def uniform(t, xyz, grid):
     return np.stack([np.interp(grid, t, xyz[:, k]) for k in range(3)], axis=1)
 
 
+def design_response(filt, fs, freq_hz):
+    """Frequency response of the filter as configured (butterworth only): from its explicit
+    b/a coefficients, else scipy's Butterworth design of the same order and cutoff. None for
+    other filters."""
+    if not filt or filt.get("plugin") != "butterworth":
+        return None
+    b = list(filt.get("b") or [])
+    a = list(filt.get("a") or [])
+    fsd = float(filt.get("sample_hz") or 0) or fs
+    if b and a:
+        if len(a) == len(b) - 1:  # difference form y = sum b x + sum a y: a1..an
+            a = [1.0] + [-float(x) for x in a]
+    else:
+        b, a = signal.butter(int(filt.get("order", 2)), float(filt.get("cutoff_hz", 2.0)), fs=fsd)
+    _, h = signal.freqz(b, a, worN=freq_hz, fs=fsd)
+    if filt.get("mode") == "zero_phase":  # forward-backward: |H|^2, no phase
+        h = np.abs(h) ** 2
+    return h
+
+
 def plot_filter(raw_cfg, filt_cfg, out):
     raw_run, filt_run = first_ok_run(raw_cfg), first_ok_run(filt_cfg)
     if raw_run is None or filt_run is None:
         return
-    tr, xr = yp.read_curves(raw_run["curves_csv"])["est"]
+    raw_curves = yp.read_curves(raw_run["curves_csv"])
+    tr, xr = raw_curves["est"]
+    tg, xg = raw_curves["gt"]
     tf, xf = yp.read_curves(filt_run["curves_csv"])["est"]
     if len(tr) < 64 or len(tf) < 64 or np.any(np.isnan(tr)) or np.any(np.isnan(tf)):
         return
@@ -121,6 +144,7 @@ def plot_filter(raw_cfg, filt_cfg, out):
     # Frames without a pose are bridged linearly: both series on one uniform clock.
     r = uniform(tr, xr, grid)
     f = uniform(tf, xf, grid)
+    g = uniform(tg, xg, grid) if len(tg) >= 2 and not np.any(np.isnan(tg)) else None
     fs = 1.0 / dt
     fig, axes = yp.plt.subplots(3, 3, figsize=(13, 9))
     nper = min(256, len(grid) // 4)
@@ -137,19 +161,37 @@ def plot_filter(raw_cfg, filt_cfg, out):
         ax.set_ylabel("amplitude [m]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-        # Measured frequency response raw -> filtered.
-        fr, pxy = signal.csd(r[:, k], f[:, k], fs=fs, nperseg=nper)
-        _, pxx = signal.welch(r[:, k], fs=fs, nperseg=nper)
-        _, coh = signal.coherence(r[:, k], f[:, k], fs=fs, nperseg=nper)
+        # Measured frequency response raw -> filtered, on the errors against ground truth:
+        # the filter is linear, so (filtered - gt) = F(raw - gt) + (F(gt) - gt), and the
+        # second term does not correlate with the raw error. The raw error excites every
+        # frequency (the trajectory itself only the lowest), so the estimate holds across
+        # the band.
+        u = r[:, k] - (g[:, k] if g is not None else 0)
+        y = f[:, k] - (g[:, k] if g is not None else 0)
+        fr, pxy = signal.csd(u, y, fs=fs, nperseg=nper)
+        _, pxx = signal.welch(u, fs=fs, nperseg=nper)
+        _, coh = signal.coherence(u, y, fs=fs, nperseg=nper)
         h = pxy / np.maximum(pxx, 1e-300)
         w = 2 * np.pi * fr
         good = (coh >= 0.5) & (w > 0)
         mag = 20 * np.log10(np.maximum(np.abs(h), 1e-12))
         phase = np.degrees(np.unwrap(np.angle(h)))
+        hd = design_response(filt_cfg.get("filter"), fs, fr)
+        design = {}
+        if hd is not None:
+            design = {1: 20 * np.log10(np.maximum(np.abs(hd), 1e-12)), 2: np.degrees(np.unwrap(np.angle(hd)))}
+            for row in design:  # the bilinear zero at Nyquist: nothing to see there
+                design[row] = np.where(fr < 0.98 * fs / 2, design[row], np.nan)
         for row, vals, label in ((1, mag, "magnitude [dB]"), (2, phase, "phase [deg]")):
             ax = axes[row, k]
             ax.semilogx(w[w > 0], np.where(good, vals, np.nan)[w > 0], lw=1.2, label="measured (coherence >= 0.5)")
             ax.semilogx(w[w > 0], vals[w > 0], lw=0.5, alpha=0.35, color="gray", label="all frequencies")
+            if row in design:
+                ax.semilogx(w[w > 0], design[row][w > 0], lw=1.0, ls="--", color="tab:red", label="design")
+            if row == 1:  # a bilinear design has a zero at Nyquist: keep the axis on the data
+                finite = vals[(w > 0) & good]
+                lo = np.min(finite) if finite.size else -60
+                ax.set_ylim(max(lo - 10, -100), 5)
             ax.set_xlabel("angular frequency [rad/s]")
             ax.set_ylabel(label)
             ax.grid(True, which="both", alpha=0.3)

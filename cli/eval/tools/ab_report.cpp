@@ -196,6 +196,8 @@ std::string results_json(const std::vector<ConfigRecord>& configs, const AbOptio
     w.begin_object();
     w.field("name", c.config.name).field("slug", c.config.slug).field("pipeline", c.config.pipeline.string());
     w.field("filter_plugin", c.filter_plugin);
+    if (c.filter_json.empty()) w.key("filter").null();
+    else w.key("filter").raw(c.filter_json);
     w.key("sets").begin_array();
     for (const auto& s : c.config.sets) w.value(s);
     w.end_array();

@@ -34,6 +34,7 @@ struct ConfigRecord {
   std::vector<RunRecord> runs;
   std::optional<Comparison> vs_reference;  // empty for the reference itself
   std::string filter_plugin;               // from --validate; empty when unknown
+  std::string filter_json;                 // the resolved filter stage as JSON; empty when none
 };
 
 // One number of a run, by its results.json key; NaN when the run failed or lacks it.

@@ -18,6 +18,7 @@
 #include "subprocess.hpp"
 #include "yolotag_eval/detection_metrics.hpp"
 #include "yolotag_eval/errors.hpp"
+#include "yolotag_eval/json_writer.hpp"
 #include "yolotag_eval/trajectory_io.hpp"
 
 namespace fs = std::filesystem;
@@ -36,8 +37,38 @@ std::vector<std::string> set_args(const std::vector<std::string>& sets) {
 
 struct Validated {
   std::string filter_plugin;  // "" when the pipeline has no filter
+  std::string filter_json;    // the resolved filter stage as a JSON object ("" without one)
   std::string without_filter; // the resolved pipeline minus filter, sinks and name
+  std::string map;            // absolute path of the landmark map, "" without one
 };
+
+// A resolved stage mapping (scalars and flat lists) as JSON, for the plot scripts.
+std::string stage_json(const YAML::Node& stage) {
+  JsonWriter w(0);
+  w.begin_object();
+  for (const auto& kv : stage) {
+    const std::string key = kv.first.as<std::string>();
+    auto scalar = [&w](const YAML::Node& n) {
+      const std::string text = n.as<std::string>();
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (!text.empty() && *end == '\0' && n.Tag() != "!") w.value(v);
+      else w.value(text);
+    };
+    w.key(key);
+    if (kv.second.IsSequence()) {
+      w.begin_array();
+      for (const auto& e : kv.second) scalar(e);
+      w.end_array();
+    } else if (kv.second.IsScalar()) {
+      scalar(kv.second);
+    } else {
+      w.null();
+    }
+  }
+  w.end_object();
+  return w.str();
+}
 
 // `yolotag-run P --validate`: checks every configuration before anything runs, and tells
 // which configurations differ only in their filter (for the filter plots).
@@ -55,7 +86,11 @@ Validated validate(const AbOptions& o, const Configuration& c, const fs::path& l
   try {
     YAML::Node root = YAML::Load(out);
     if (root.IsMap()) {
-      if (root["filter"] && root["filter"]["plugin"]) v.filter_plugin = root["filter"]["plugin"].as<std::string>();
+      if (root["filter"] && root["filter"]["plugin"]) {
+        v.filter_plugin = root["filter"]["plugin"].as<std::string>();
+        v.filter_json = stage_json(root["filter"]);
+      }
+      if (root["map"] && root["map"].IsScalar()) v.map = root["map"].as<std::string>();
       root.remove("filter");
       root.remove("sinks");
       root.remove("name");
@@ -67,21 +102,6 @@ Validated validate(const AbOptions& o, const Configuration& c, const fs::path& l
     // Not YAML: no filter pairs can be found, the runs themselves are unaffected.
   }
   return v;
-}
-
-std::string map_of_pipeline(const fs::path& pipeline, const std::vector<std::string>& sets) {
-  for (const auto& s : sets)
-    if (s.rfind("map=", 0) == 0) return fs::absolute(s.substr(4)).string();
-  try {
-    const YAML::Node root = YAML::LoadFile(pipeline.string());
-    if (root["map"] && root["map"].IsScalar()) {
-      fs::path p = root["map"].as<std::string>();
-      if (p.is_relative()) p = fs::absolute(pipeline).parent_path() / p;
-      return p.lexically_normal().string();
-    }
-  } catch (const YAML::Exception&) {
-  }
-  return {};
 }
 
 void write_text(const fs::path& path, const std::string& text) {
@@ -109,7 +129,7 @@ RunRecord run_one(const AbOptions& o, const Configuration& c, int seed, const st
   sets.push_back("sinks.0.path=" + r.poses_csv.string());
   if (o.detections) {
     sets.push_back("sinks.0.detections_path=" + (r.dir / "detections.csv").string());
-    sets.push_back("sinks.0.gt_detections_path=" + (r.dir / "gt_detections.csv").string());
+    sets.push_back("sinks.0.gt_markers_path=" + (r.dir / "gt_markers.csv").string());
   }
   if (seed >= 0) sets.push_back("source.seed=" + std::to_string(seed));
   for (const auto& a : set_args(sets)) r.command.push_back(a);
@@ -130,7 +150,7 @@ RunRecord run_one(const AbOptions& o, const Configuration& c, int seed, const st
     EvalResult e = evaluate(lt.estimate, *gt, o.eval);
     if (o.detections)
       e.detection = score_detections(read_marker_file(r.dir / "detections.csv"),
-                                     read_marker_file(r.dir / "gt_detections.csv"));
+                                     read_marker_file(r.dir / "gt_markers.csv"));
     r.curves_csv = r.dir / "curves.csv";
     r.pairs_csv = r.dir / "pairs.csv";
     {
@@ -155,6 +175,7 @@ int run(const AbOptions& o) {
   if (o.gt) shared_gt = read_trajectory_file(*o.gt).estimate;
 
   std::vector<ConfigRecord> records;
+  std::string map_path;  // the first configuration's map, for the x-y plot
   std::map<std::string, std::vector<std::size_t>> same_but_filter;
   for (const auto& c : configs) {
     fs::create_directories(o.out / "runs" / c.slug);
@@ -162,6 +183,8 @@ int run(const AbOptions& o) {
     ConfigRecord rec;
     rec.config = c;
     rec.filter_plugin = v.filter_plugin;
+    rec.filter_json = v.filter_json;
+    if (map_path.empty()) map_path = v.map;
     if (!v.without_filter.empty()) same_but_filter[v.without_filter].push_back(records.size());
     records.push_back(std::move(rec));
   }
@@ -217,7 +240,6 @@ int run(const AbOptions& o) {
     records[i].vs_reference = cmp;
   }
 
-  const std::string map_path = map_of_pipeline(configs.front().pipeline, configs.front().sets);
   const fs::path results = o.out / "results.json";
   write_text(results, results_json(records, o, map_path, filter_pairs));
   write_text(o.out / "results.csv", results_csv(records));

@@ -33,7 +33,8 @@ const char* const kUsage =
     "  --plot DIR            write x-y overlay and error-over-time plots (and their data) to DIR\n"
     "  --map FILE            landmark map YAML, to draw the markers in the x-y plot\n"
     "  --detections FILE     detections CSV (frame,t,id,confidence,x0,y0,...,x3,y3)\n"
-    "  --gt-detections FILE  ground-truth corners CSV (frame,t,id,x0,y0,...,x3,y3)\n"
+    "  --gt-markers FILE     ground-truth corners CSV (the csv sink's gt_markers_path:\n"
+    "                        frame,t,id[,confidence],x0,y0,...,x3,y3)\n"
     "  --min-iou V           box IoU for a detection to match a marker (default 0.5)\n"
     "  --export-tum FILE     write EST's valid poses as TUM (t x y z qx qy qz qw)\n"
     "  --export-gt-tum FILE  write the ground truth as TUM\n"
@@ -75,7 +76,7 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--plot") a.plot_dir = fs::path(next());
     else if (s == "--map") a.map = fs::path(next());
     else if (s == "--detections") a.detections = fs::path(next());
-    else if (s == "--gt-detections") a.gt_detections = fs::path(next());
+    else if (s == "--gt-markers" || s == "--gt-detections") a.gt_detections = fs::path(next());
     else if (s == "--min-iou") a.min_iou = parse_number(s, next());
     else if (s == "--export-tum") a.export_tum = fs::path(next());
     else if (s == "--export-gt-tum") a.export_gt_tum = fs::path(next());
@@ -84,7 +85,7 @@ Args parse_args(int argc, char** argv) {
   }
   if (a.files.empty() || a.files.size() > 2) throw EvalError("give EST and optionally GT (see --help)");
   if (a.detections.has_value() != a.gt_detections.has_value())
-    throw EvalError("--detections and --gt-detections go together");
+    throw EvalError("--detections and --gt-markers go together");
   return a;
 }
 

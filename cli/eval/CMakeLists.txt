@@ -47,3 +47,10 @@ target_link_libraries(yolotag-ab PRIVATE yolotag_eval yolotag_ab_lib yaml-cpp)
 target_compile_options(yolotag-ab PRIVATE -Wall -Wextra)
 
 install(TARGETS yolotag-eval yolotag-ab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Benchmark of the curve distances (not a test: run it by hand).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_curve_distance bench/bench_curve_distance.cpp)
+  target_link_libraries(bench_curve_distance PRIVATE yolotag_eval benchmark::benchmark)
+endif()

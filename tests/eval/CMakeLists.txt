@@ -37,3 +37,16 @@ target_compile_definitions(test_eval_cli PRIVATE
 add_dependencies(test_eval_cli yolotag-eval yolotag-ab)
 add_test(NAME eval.test_eval_cli COMMAND test_eval_cli)
 set_tests_properties(eval.test_eval_cli PROPERTIES TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# yolotag-ab on the simulated lab, when the plugins of the Table 1 pipelines are built.
+if(TARGET yolotag-run AND TARGET yolotag_source_sim AND TARGET yolotag_detector_apriltag AND
+   TARGET yolotag_solver_epnp AND TARGET yolotag_filter_butterworth)
+  add_executable(test_ab_sim test_ab_sim.cpp)
+  target_link_libraries(test_ab_sim PRIVATE yolotag_ab_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_ab_sim PRIVATE YOLOTAG_AB_BIN="$<TARGET_FILE:yolotag-ab>"
+                             YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_ab_sim yolotag-ab yolotag-run yolotag_source_sim yolotag_detector_apriltag
+                   yolotag_solver_epnp yolotag_filter_butterworth yolotag_filter_none yolotag_sink_csv)
+  add_test(NAME eval.test_ab_sim COMMAND test_ab_sim)
+  set_tests_properties(eval.test_ab_sim PROPERTIES TIMEOUT 300)
+endif()

@@ -26,6 +26,12 @@ using namespace yolotag::eval;
 
 namespace {
 
+// A configuration that yolotag-run rejects: exit 2 like a usage error, without the usage text.
+class ValidationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 std::vector<std::string> set_args(const std::vector<std::string>& sets) {
   std::vector<std::string> out;
   for (const auto& s : sets) {
@@ -77,10 +83,11 @@ Validated validate(const AbOptions& o, const Configuration& c, const fs::path& l
   for (const auto& a : set_args(o.sets)) argv.push_back(a);
   for (const auto& a : set_args(c.sets)) argv.push_back(a);
   argv.push_back("--validate");
+  fs::remove(log);
   std::string out;
   const int rc = run_process_capture(argv, out, log);
   if (rc != 0)
-    throw UsageError("configuration '" + c.name + "' does not validate (" + shell_quote(argv) +
+    throw ValidationError("configuration '" + c.name + "' does not validate (" + shell_quote(argv) +
                      " exited with " + std::to_string(rc) + "):\n" + tail_of_file(log, 30));
   Validated v;
   try {
@@ -265,6 +272,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::cerr << "yolotag-ab: " << e.what() << "\n" << kAbUsage;
+    return 2;
+  } catch (const ValidationError& e) {
+    std::cerr << "yolotag-ab: " << e.what();
     return 2;
   } catch (const InputError& e) {
     std::cerr << "yolotag-ab: " << e.what() << "\n";

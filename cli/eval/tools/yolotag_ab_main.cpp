@@ -164,6 +164,12 @@ RunRecord run_one(const AbOptions& o, const Configuration& c, int seed, const st
       std::ofstream cv(r.curves_csv), pv(r.pairs_csv);
       write_curves_csv(e, cv);
       write_pairs_csv(e, pv);
+      // TUM copies for evo and other tools.
+      if (lt.estimate.has_time) {
+        std::ofstream te(r.dir / "poses.tum"), tg(r.dir / "gt.tum");
+        write_tum(lt.estimate, te);
+        if (gt->has_time) write_tum(*gt, tg);
+      }
     }
     r.eval = std::move(e);
     r.ok = true;

@@ -1,5 +1,5 @@
 // yolotag-ab end to end on the simulated lab: the two Table 1 pipelines (apriltag + epnp,
-// with and without the Butterworth filter) on a 2-s flight, two seeds each, with detection
+// with and without the Butterworth filter) on a 3-s flight (90 frames: enough for the filter spectra), two seeds each, with detection
 // scoring. Built only when the sim, apriltag, epnp and butterworth plugins are.
 
 #include <gtest/gtest.h>
@@ -34,7 +34,7 @@ TEST(YolotagAbSim, TwoPipelinesTwoSeedsOnAShortFlight) {
   const std::string dir = std::string(YOLOTAG_SOURCE_DIR) + "/pipelines/ab/";
   std::string stdout_text;
   const int rc = yolotag::eval::run_process_capture(
-      {ab, dir + "apriltag_none.yaml", dir + "apriltag_butterworth.yaml", "--set", "source.duration_s=2", "--repeat",
+      {ab, dir + "apriltag_none.yaml", dir + "apriltag_butterworth.yaml", "--set", "source.duration_s=3", "--repeat",
        "2", "--detections", "--out", out.string()},
       stdout_text, out.string() + ".log");
   ASSERT_EQ(rc, 0) << slurp(out.string() + ".log");

@@ -28,6 +28,16 @@ def cell(summary, key, fmt):
     return out
 
 
+def stage_ms(cfg, stage):
+    """Median time per frame of one stage, mean over the configuration's runs."""
+    vals = []
+    for r in cfg["runs"]:
+        for s in (r.get("stats") or {}).get("stages", []):
+            if s.get("stage") == stage and s.get("median_ms") is not None:
+                vals.append(s["median_ms"])
+    return sum(vals) / len(vals) if vals else None
+
+
 def main(out):
     out = Path(out)
     runs = {t: json.loads((out / t / "results.json").read_text()) for t in ("spiral_eight", "rect_eight")}
@@ -48,6 +58,16 @@ def main(out):
               f"| {cell(s, 'fps', '{:.1f}')} | {cell(r, 'fps', '{:.1f}')} |")
     for name, hs, hr, fs, fr, fps in PAPER:
         print(f"| {name} | {hs} | {hr} | {fs} | {fr} | — | — | — | — | {fps} | {fps} |")
+    print("\nFPS above is the whole pipeline, simulator rendering included. Time per frame of the stages "
+          "(median, mean over seeds; the paper's FPS is closest to 1000 / (detector + solver)):\n")
+    print("| pipeline | trajectory | detector [ms] | solver [ms] | filter [ms] | 1000 / (detector + solver) |")
+    print("|---|---|---:|---:|---:|---:|")
+    for t, r in runs.items():
+        for c in r["configurations"]:
+            d, so, fi = stage_ms(c, "detector"), stage_ms(c, "solver"), stage_ms(c, "filter")
+            rate = 1000.0 / (d + so) if d is not None and so is not None and d + so > 0 else None
+            f = lambda v, p=3: "n/a" if v is None else f"{v:.{p}f}"
+            print(f"| {c['name']} | {t} | {f(d, 2)} | {f(so, 2)} | {f(fi)} | {f(rate, 1)} |")
     print("\n3-D curve distances and ATE (metres):\n")
     print("| pipeline | Hausdorff 3-D spiral | Hausdorff 3-D rect | Fréchet 3-D spiral | Fréchet 3-D rect "
           "| ATE 3-D spiral | ATE 3-D rect | yaw RMSE spiral [deg] | yaw RMSE rect [deg] |")

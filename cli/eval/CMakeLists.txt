@@ -33,6 +33,7 @@ add_library(yolotag_ab_lib STATIC
   tools/ab_options.cpp
   tools/subprocess.cpp
   tools/run_stats_json.cpp
+  tools/ab_report.cpp
 )
 target_include_directories(yolotag_ab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(yolotag_ab_lib PUBLIC yolotag_eval PRIVATE yaml-cpp)
@@ -42,7 +43,7 @@ add_executable(yolotag-eval tools/yolotag_eval_main.cpp)
 target_link_libraries(yolotag-eval PRIVATE yolotag_eval yolotag_ab_lib)
 target_compile_options(yolotag-eval PRIVATE -Wall -Wextra)
 
-add_executable(yolotag-ab tools/yolotag_ab_main.cpp tools/ab_report.cpp)
+add_executable(yolotag-ab tools/yolotag_ab_main.cpp)
 target_link_libraries(yolotag-ab PRIVATE yolotag_eval yolotag_ab_lib yaml-cpp)
 target_compile_options(yolotag-ab PRIVATE -Wall -Wextra)
 

@@ -11,6 +11,7 @@ set(eval_tests
   test_evaluate
   test_bootstrap
   test_ab_options
+  test_ab_report
 )
 foreach(t ${eval_tests})
   add_executable(${t} ${t}.cpp)
@@ -20,6 +21,7 @@ foreach(t ${eval_tests})
   set_tests_properties(eval.${t} PROPERTIES TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 target_link_libraries(test_ab_options PRIVATE yolotag_ab_lib)
+target_link_libraries(test_ab_report PRIVATE yolotag_ab_lib)
 
 # The memory bound of the Fréchet distance on 100,000-point trajectories: this executable
 # counts every heap allocation (it replaces operator new), so it stays on its own.

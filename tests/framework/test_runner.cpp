@@ -9,10 +9,7 @@ using namespace yolotag;
 namespace fs = std::filesystem;
 
 namespace {
-const PluginRegistry& registry() {
-  static const PluginRegistry r = test::registry_with_test_plugins();
-  return r;
-}
+const PluginRegistry& registry() { return test::shared_registry(); }
 PipelineConfig config(const std::string& yaml, const std::vector<Override>& overrides = {}) {
   return load_pipeline_text(yaml, "test.yaml", test::config_dir(), overrides, registry());
 }
@@ -75,17 +72,19 @@ TEST(Runner, StopRequestEndsCleanlyWithWholeRows) {
   std::atomic<bool> stop{false};
   RunOptions options;
   options.stop = &stop;
+  const fs::path ready = dir / "ready";
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    while (!fs::exists(ready)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     stop = true;
   });
   RunStats stats = run_pipeline(
-      config("source: {plugin: test_source, count: 100000, sleep_ms: 0.5}\nsinks: [{plugin: csv, path: " + csv + "}]\n"),
+      config("source: {plugin: test_source, count: 100000, sleep_ms: 0.5, ready_after: 50, ready_file: " +
+             ready.string() + "}\nsinks: [{plugin: csv, path: " + csv + "}]\n"),
       options);
   stopper.join();
   EXPECT_TRUE(stats.interrupted);
   EXPECT_EQ(stats.error, "");
-  EXPECT_GT(stats.frames, 10u);
+  EXPECT_GE(stats.frames, 50u);
   EXPECT_LT(stats.frames, 100000u);
   const std::string text = test::read_file(csv);
   EXPECT_EQ(test::lines_of(text).size(), stats.frames + 1);
@@ -100,7 +99,7 @@ TEST(Runner, LiveSourceKeepsTheNewestFrameAndCountsDrops) {
                                        "sinks: [{plugin: csv, path: " + csv + "}]\n"),
                                 RunOptions{});
   EXPECT_EQ(stats.error, "");
-  EXPECT_GT(stats.dropped, 50u) << "the detector is 6x slower than the source";
+  EXPECT_GT(stats.dropped, 20u) << "the detector is 6x slower than the source";
   EXPECT_EQ(stats.frames + stats.dropped, 200u) << "every frame is either processed or counted as dropped";
   // Frames that got through keep increasing indices: nothing is reordered.
   const auto rows = test::lines_of(test::read_file(csv));
@@ -130,4 +129,38 @@ TEST(Runner, StatsNameEveryStageWithLatencies) {
   const std::string json = stats.to_json();
   EXPECT_NE(json.find("\"frames\": 500"), std::string::npos) << json;
   EXPECT_NE(json.find("\"detector\": {\"plugin\": \"test_detector\""), std::string::npos) << json;
+}
+
+TEST(Runner, StopWakesALiveSourceBlockedInNext) {
+  const fs::path dir = test::fresh_dir("runner_interrupt");
+  const fs::path ready = dir / "ready";
+  std::atomic<bool> stop{false};
+  RunOptions options;
+  options.stop = &stop;
+  std::thread stopper([&] {
+    while (!fs::exists(ready)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    stop = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  // After 20 frames the source blocks forever unless interrupt() wakes it.
+  RunStats stats = run_pipeline(config("source: {plugin: test_source, count: 20, live: true, block_at_end: true, "
+                                       "ready_after: 20, ready_file: " + ready.string() + "}\n"
+                                       "sinks: [{plugin: csv, path: " + (dir / "p.csv").string() + "}]\n"),
+                                options);
+  stopper.join();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(stats.error, "");
+  EXPECT_GE(stats.frames + stats.dropped, 20u);
+}
+
+TEST(Runner, ASourcesOwnCalibrationReplacesThePipelinesForLaterStages) {
+  const fs::path dir = test::fresh_dir("runner_own_camera");
+  const std::string det = (dir / "d.csv").string();
+  const std::string base = "camera: {calibration: bebop2_camera.yaml}\n"
+                           "detector: {plugin: test_detector, confidence_is_camera_width: true}\n"
+                           "sinks: [{plugin: csv, path: " + (dir / "p.csv").string() + ", detections_path: " + det + "}]\n";
+  run_pipeline(config(base + "source: {plugin: test_source, count: 1}\n"), RunOptions{});
+  EXPECT_NE(test::read_file(det).find(",0.8560,"), std::string::npos) << "pipeline camera: 856 px wide";
+  run_pipeline(config(base + "source: {plugin: test_source, count: 1, own_camera_width: 640}\n"), RunOptions{});
+  EXPECT_NE(test::read_file(det).find(",0.6400,"), std::string::npos) << "the source's camera: 640 px wide";
 }

@@ -1,11 +1,12 @@
 // Speed of the whole classic pipeline against bare libapriltag, in one run.
 //
 //   build/bin/bench_apriltag_pipeline [--frames N] [--dir FOLDER] [--threads T] [--decimate D]
-//                                     [--repeats R]
+//                                     [--repeats R] [--format png|pgm]
 //
 // 1. Renders N frames of the lab wall (the supersampling test renderer, Bebop2 camera, a
-//    figure-eight path facing the wall, mild sensor noise) into FOLDER as PNG, once (an
-//    existing folder with N frames is reused).
+//    figure-eight path facing the wall, mild sensor noise) into FOLDER as PNG (or PGM, which
+//    costs nothing to decode and so isolates the pipeline's own overhead), once (an existing
+//    folder with N frames of that format is reused).
 // 2. Bare loop: the frames preloaded into memory (grey), libapriltag with the same settings as
 //    the pipeline's detector, one apriltag_detector_detect per frame, nothing else.
 // 3. Pipeline: yolotag's runner on `camera (image folder) -> apriltag -> epnp -> csv`, from the
@@ -40,11 +41,11 @@ struct Options {
   int threads = 1;
   double decimate = 2.0;
   int repeats = 3;
+  std::string format = "png";
 };
 
 Options parse(int argc, char** argv) {
   Options o;
-  o.dir = fs::path(YOLOTAG_BINARY_DIR) / "bench" / "apriltag_frames";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--frames") o.frames = std::stoi(v);
@@ -52,11 +53,17 @@ Options parse(int argc, char** argv) {
     else if (k == "--threads") o.threads = std::stoi(v);
     else if (k == "--decimate") o.decimate = std::stod(v);
     else if (k == "--repeats") o.repeats = std::stoi(v);
+    else if (k == "--format") o.format = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       std::exit(2);
     }
   }
+  if (o.format != "png" && o.format != "pgm") {
+    std::fprintf(stderr, "--format must be png or pgm\n");
+    std::exit(2);
+  }
+  if (o.dir.empty()) o.dir = fs::path(YOLOTAG_BINARY_DIR) / "bench" / ("apriltag_frames_" + o.format);
   return o;
 }
 
@@ -65,7 +72,7 @@ fs::path source_file(const std::string& rel) { return fs::path(YOLOTAG_SOURCE_DI
 void render_frames(const Options& o) {
   std::size_t have = 0;
   if (fs::is_directory(o.dir)) {
-    for (const auto& e : fs::directory_iterator(o.dir)) have += e.path().extension() == ".png";
+    for (const auto& e : fs::directory_iterator(o.dir)) have += e.path().extension() == "." + o.format;
   }
   if (have == static_cast<std::size_t>(o.frames)) return;
   fs::remove_all(o.dir);
@@ -92,7 +99,7 @@ void render_frames(const Options& o) {
     noisy += n;
     noisy.convertTo(img, CV_8UC1);
     char name[64];
-    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    std::snprintf(name, sizeof name, "frame_%05d.%s", i, o.format.c_str());
     cv::imwrite((o.dir / name).string(), img);
   }
 }
@@ -148,7 +155,7 @@ int main(int argc, char** argv) {
 
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(o.dir)) {
-    if (e.path().extension() == ".png") files.push_back(e.path());
+    if (e.path().extension() == "." + o.format) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   std::vector<cv::Mat> frames;
@@ -176,8 +183,8 @@ int main(int argc, char** argv) {
   std::printf("\n%zu frames 856x480, decimate %.1f, %d detector thread(s), %zu markers per pass\n", frames.size(),
               o.decimate, o.threads, detections);
   std::printf("bare libapriltag loop (preloaded frames): %.1f FPS (median of %d)\n", median(bare), o.repeats);
-  std::printf("whole pipeline (PNG folder -> apriltag -> epnp -> csv): %.1f FPS (median of %d)\n", median(pipe),
-              o.repeats);
+  std::printf("whole pipeline (%s folder -> apriltag -> epnp -> csv): %.1f FPS (median of %d)\n", o.format.c_str(),
+              median(pipe), o.repeats);
   std::printf("ratio pipeline / bare: %.2f\n\n", median(pipe) / median(bare));
   std::printf("%s\n", last.to_table().c_str());
   return 0;

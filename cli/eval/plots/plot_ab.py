@@ -176,15 +176,19 @@ def plot_filter(raw_cfg, filt_cfg, out):
         good = (coh >= 0.5) & (w > 0)
         mag = 20 * np.log10(np.maximum(np.abs(h), 1e-12))
         phase = np.degrees(np.unwrap(np.angle(h)))
+        # Unwrap the trustworthy bins on their own: noisy bins in between must not add turns.
+        phase_good = np.full_like(phase, np.nan)
+        phase_good[good] = np.degrees(np.unwrap(np.angle(h[good])))
         hd = design_response(filt_cfg.get("filter"), fs, fr)
         design = {}
         if hd is not None:
             design = {1: 20 * np.log10(np.maximum(np.abs(hd), 1e-12)), 2: np.degrees(np.unwrap(np.angle(hd)))}
             for row in design:  # the bilinear zero at Nyquist: nothing to see there
                 design[row] = np.where(fr < 0.98 * fs / 2, design[row], np.nan)
-        for row, vals, label in ((1, mag, "magnitude [dB]"), (2, phase, "phase [deg]")):
+        for row, vals, vals_good, label in ((1, mag, np.where(good, mag, np.nan), "magnitude [dB]"),
+                                            (2, phase, phase_good, "phase [deg]")):
             ax = axes[row, k]
-            ax.semilogx(w[w > 0], np.where(good, vals, np.nan)[w > 0], lw=1.2, label="measured (coherence >= 0.5)")
+            ax.semilogx(w[w > 0], vals_good[w > 0], lw=1.2, label="measured (coherence >= 0.5)")
             ax.semilogx(w[w > 0], vals[w > 0], lw=0.5, alpha=0.35, color="gray", label="all frequencies")
             if row in design:
                 ax.semilogx(w[w > 0], design[row][w > 0], lw=1.0, ls="--", color="tab:red", label="design")

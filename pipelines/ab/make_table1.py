@@ -10,10 +10,11 @@ import sys
 from pathlib import Path
 
 # Table 1 of the paper (distances in metres; real flights, Vicon ground truth, i7 + Quadro P2200).
+# Kept as text: the paper's own digits.
 PAPER = [
-    ("YoloTag (paper)", 0.2464, 0.4404, 2.16, 2.064, 55),
-    ("AprilTag, CPU C++ (paper)", 0.386, 0.384, 2.18, 2.10, 24),
-    ("DeepTag, SSD MobileNet (paper)", 0.968, 0.9177, 2.3832, 2.276, 3),
+    ("YoloTag (paper)", "0.2464", "0.4404", "2.16", "2.064", "55"),
+    ("AprilTag, CPU C++ (paper)", "0.386", "0.384", "2.18", "2.10", "24"),
+    ("DeepTag, SSD MobileNet (paper)", "0.968", "0.9177", "2.3832", "2.276", "3"),
 ]
 
 

@@ -175,7 +175,7 @@ def plot_filter(raw_cfg, filt_cfg, out):
         w = 2 * np.pi * fr
         good = (coh >= 0.5) & (w > 0)
         mag = 20 * np.log10(np.maximum(np.abs(h), 1e-12))
-        phase = np.degrees(np.unwrap(np.angle(h)))
+        phase = np.degrees(np.angle(h))  # the untrusted bins: wrapped, never unwrapped through noise
         # Unwrap the trustworthy bins on their own: noisy bins in between must not add turns.
         phase_good = np.full_like(phase, np.nan)
         phase_good[good] = np.degrees(np.unwrap(np.angle(h[good])))

@@ -118,3 +118,34 @@ TEST(BagPoseRoundTrip, DetectorAndSolverPosesAreIdenticalAfterRecordAndReplay) {
   EXPECT_GE(checked, 25);
   fs::remove_all(dir);
 }
+
+// The issue's own case: a simulated flight, recorded and replayed, gives the same poses as the
+// direct run — every pose column of every row, and the ground truth rides along in the bag.
+TEST(BagPoseRoundTrip, SimFlightRecordedAndReplayedGivesTheSamePoses) {
+  PluginRegistry registry;
+  registry.scan(PluginRegistry::search_path({}));
+  for (const char* name : {"sim", "apriltag", "epnp"})
+    if (!registry.find(name)) GTEST_SKIP() << "plugin '" << name << "' is not built here";
+  const fs::path dir = fs::current_path() / "tmp" / "sim_roundtrip";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string world = "camera: {calibration: " + (kConfig / "bebop2_camera.yaml").string() +
+                            "}\nmap: " + (kConfig / "lab_wall_map.yaml").string() +
+                            "\ndetector: {plugin: apriltag, decimate: 2}\nsolver: {plugin: epnp}\n";
+  const RunStats direct = run(world +
+                                  "source: {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 3, duration_s: 2}\n"
+                                  "sinks:\n  - {plugin: csv, path: direct.csv}\n"
+                                  "  - {plugin: bag_record, path: flight.bag}\n",
+                              dir);
+  ASSERT_EQ(direct.error, "");
+  ASSERT_GE(direct.frames, 55u);
+  const RunStats replay = run(world +
+                                  "source: {plugin: bag, path: flight.bag, gt_topic: /yolotag/ground_truth}\n"
+                                  "sinks: [{plugin: csv, path: replay.csv}]\n",
+                              dir);
+  ASSERT_EQ(replay.error, "");
+  EXPECT_EQ(replay.frames, direct.frames);
+  EXPECT_GT(direct.valid_poses, direct.frames * 9 / 10);
+  // frame, t, valid, pose, markers, reprojection error and ground truth: identical text.
+  EXPECT_EQ(slurp(dir / "replay.csv"), slurp(dir / "direct.csv"));
+}

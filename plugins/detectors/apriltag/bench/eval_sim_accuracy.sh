@@ -3,7 +3,8 @@
 # several seeds, scored by yolotag-eval against the sim's ground truth (no alignment: the
 # world frame is known). Prints one line per run and the mean per variant.
 #   plugins/detectors/apriltag/bench/eval_sim_accuracy.sh [BUILD_DIR] [SEEDS...]
-# Needs the sim source plugin and yolotag-eval in BUILD_DIR (default build).
+# Needs the sim source plugin and yolotag-eval in BUILD_DIR (default build). VARIANTS and
+# TRAJECTORIES (space-separated) narrow the runs, e.g. VARIANTS=_none TRAJECTORIES=rect_eight.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../../../.." && pwd)
 build=${1:-$root/build}
@@ -13,8 +14,8 @@ out=$root/out/classic_accuracy
 mkdir -p "$out"
 summary=$out/summary.tsv
 printf "pipeline\tseed\tframes\tvalid\tate3d_m\tate2d_m\tyaw_deg\thausdorff3d_m\tfrechet3d_m\trecall\tfps\n" > "$summary"
-for variant in "" _ippe _none; do
-  for traj in spiral_eight rect_eight; do
+for variant in ${VARIANTS-"" _ippe _none}; do
+  for traj in ${TRAJECTORIES:-spiral_eight rect_eight}; do
     name=sim_apriltag_${traj}${variant}
     for seed in $seeds; do
       dir=$out/$name/seed$seed

@@ -14,6 +14,7 @@ source:
 detector:
   plugin: apriltag
   family: tag36h11
+  threads: 2         # as the yolov8 rows: both detectors get the two cores
 solver:
   plugin: epnp
 filter:

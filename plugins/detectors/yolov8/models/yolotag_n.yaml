@@ -42,24 +42,24 @@ names:
 - tag36h11_7
 - tag36h11_8
 family: tag36h11
-conf: 0.4
+conf: 0.5
 train:
   width: 0.125
   depth: 0.33
   imgsz:
   - 448
   - 256
-  epochs: 4
+  epochs: 3
 val_metrics:
   images: 300
-  targets: 2165
-  map50: 0.3682
-  map: 0.2475
-  precision: 0.5938
-  recall: 0.0439
-  corner_err_px: 3.1891
-  corner_err_p95_px: 7.1946
-  epoch: 1
-  it: 234
-  train_hours: 0.325
-  val_s: 24.202
+  targets: 2065
+  map50: 0.9945
+  map: 0.8788
+  precision: 0.9955
+  recall: 0.9734
+  corner_err_px: 1.6291
+  corner_err_p95_px: 4.4016
+  epoch: 2
+  it: 804
+  train_hours: 0.8725
+  val_s: 15.8856

@@ -1,7 +1,7 @@
 #pragma once
-// The camera after the optics: lens blur (point-spread function), exposure gain and
-// vignetting, signal-dependent sensor noise, and compression artefacts (JPEG round trip,
-// standing in for the Bebop2's H.264 stream).
+// The camera after the optics: exposure gain and vignetting, signal-dependent sensor noise,
+// and compression artefacts (JPEG round trip, standing in for the Bebop2's H.264 stream).
+// The lens' point-spread function is applied by the renderer (see Renderer).
 
 #include <cstdint>
 #include <vector>
@@ -11,7 +11,6 @@
 namespace yolotag::sim {
 
 struct SensorOptions {
-  double optics_blur_px = 0.0;  // Gaussian PSF sigma, pixels (0 = ideal optics)
   double vignetting = 0.0;      // fractional darkening at the image corners
   double read_noise = 0.0;      // sigma of the signal-independent noise, grey levels
   double shot_noise = 0.0;      // noise variance per grey level of signal (photon noise)
@@ -29,9 +28,9 @@ class Sensor {
  private:
   SensorOptions options_;
   int width_, height_;
-  std::vector<float> vignette_;    // per pixel, 1 at the centre
+  std::vector<float> col_gain_;     // vignetting per column, repeated for the 3 channels
+  std::vector<float> row_gain_;     // vignetting per row
   std::vector<std::int8_t> noise_;  // N(0, 1) * 16, drawn once; frames read it at random offsets
-  float sigma_lut_[256];
 };
 
 }  // namespace yolotag::sim

@@ -10,7 +10,7 @@ width: 0.125
 depth: 0.33
 reg_max: 8
 nkpt: 4
-epochs: 4
+epochs: 3     # the shipped run: 1 epoch on the first 3,744 frames, then 2 on all 9,128 (docs/model.md)
 batch: 16
 lr0: 0.002
 lrf: 0.05

@@ -201,7 +201,10 @@ def plot_filter(raw_cfg, filt_cfg, out):
             ax.grid(True, which="both", alpha=0.3)
             ax.set_title(f"{axis}: filter {label.split()[0]}")
             ax.legend(fontsize=7)
-    fig.suptitle(f"filter {filt_cfg['name']} against {raw_cfg['name']} (first seed, {fs:.1f} Hz)")
+    cover = min(len(tr), len(tf)) / max(1, len(grid))
+    note = "" if cover > 0.95 else (f"; only {100 * cover:.0f} % of frames have a pose, gaps bridged linearly: "
+                                    "the measured response is approximate")
+    fig.suptitle(f"filter {filt_cfg['name']} against {raw_cfg['name']} (first seed, {fs:.1f} Hz{note})")
     name = re.sub(r"[^A-Za-z0-9_.-]", "_", f"filter_{raw_cfg['name']}__{filt_cfg['name']}.png")
     yp.save(fig, os.path.join(out, name))
 

@@ -9,7 +9,8 @@ camera:
   calibration: config/bebop2_camera.yaml
   mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
 map: config/lab_wall_map.yaml
-source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0}
+# The apriltag detector reads grey images: the sim renders only the luma plane (color: false).
+source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0, color: false}
 detector: {plugin: apriltag, family: tag36h11, decimate: 2, threads: 2}
 solver:   {plugin: epnp}
 filter:   {plugin: none}

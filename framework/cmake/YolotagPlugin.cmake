@@ -35,6 +35,11 @@ endfunction()
 
 # yolotag_add_plugin_test(NAME SOURCES... [LIBRARIES ...]): a GTest executable run by CTest.
 function(yolotag_add_plugin_test name)
+  # This repository can be built without tests (-DYOLOTAG_BUILD_TESTS=OFF): a plugin's test
+  # then adds nothing. Out of tree the variable is unset, and tests build as asked.
+  if(DEFINED YOLOTAG_BUILD_TESTS AND NOT YOLOTAG_BUILD_TESTS)
+    return()
+  endif()
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_SOURCES)
     set(ARG_SOURCES ${ARG_UNPARSED_ARGUMENTS})

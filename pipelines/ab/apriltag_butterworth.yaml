@@ -13,6 +13,7 @@ source:
   preset: paper
   duration_s: 0      # one lap
   seed: 0
+  color: false       # the apriltag detector reads grey: the sim renders only the luma plane
 detector:
   plugin: apriltag
   family: tag36h11

@@ -1,5 +1,6 @@
 # The `sim` source: the paper's lab rendered from a simulated Bebop2 flight, with ground truth.
 find_package(apriltag REQUIRED)
+find_package(JPEG REQUIRED)
 
 # The simulator's logic (trajectories, scene, renderer, sensor model) as a static library that
 # the plugin, its tests and its benchmark share.
@@ -14,15 +15,17 @@ add_library(yolotag_sim_core STATIC
   src/lens.cpp
   src/renderer.cpp
   src/motion_blur.cpp
+  src/planar_image.cpp
   src/sensor.cpp
+  src/jpeg_round_trip.cpp
   src/ground_truth.cpp
   src/realism.cpp
   src/frame_generator.cpp
 )
 target_include_directories(yolotag_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(yolotag_sim_core PUBLIC yolotag yaml-cpp opencv_imgcodecs apriltag::apriltag
+target_link_libraries(yolotag_sim_core PUBLIC yolotag yaml-cpp opencv_imgcodecs opencv_imgproc JPEG::JPEG apriltag::apriltag
                                               apriltag::apriltag-utils)
-# No errno from sqrt: lets the per-pixel noise loop vectorise.
+# No errno from sqrt, and -O3 (full vectoriser cost model): the per-pixel loops vectorise.
 target_compile_options(yolotag_sim_core PRIVATE -Wall -Wextra -fno-math-errno)
 set_target_properties(yolotag_sim_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
@@ -33,6 +36,7 @@ target_link_options(yolotag_source_sim PRIVATE -Wl,-z,nodelete)
 if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_min_snap SOURCES tests/test_min_snap.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_paths SOURCES tests/test_paths.cpp LIBRARIES yolotag_sim_core)
+  yolotag_add_plugin_test(test_sim_camera_planes SOURCES tests/test_camera_planes.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_render_accuracy SOURCES tests/test_render_accuracy.cpp
                           LIBRARIES yolotag_sim_core apriltag::apriltag)
   add_dependencies(test_sim_render_accuracy yolotag_source_sim)

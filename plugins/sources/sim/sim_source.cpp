@@ -53,6 +53,9 @@ class SimSource final : public Source {
     s.add_double("fps", 30.0).range(1, 1000).describe("frame rate of the camera, frames per second");
     s.add_int("seed", 0).at_least(0).describe("seed of every random effect (noise, vibration, drops, occluders)");
     s.add_bool("color", true).describe("BGR images (true) or grey (false)");
+    s.add_enum("room_detail", {"half", "full"}, "half")
+        .describe("walls, floor and ceiling cast at half resolution and upsampled (fast; markers and occluders "
+                  "are always drawn at full resolution) or at every pixel (sharpest walls)");
     s.add_double("marker_margin", 0.05).range(0, 1).describe("white paper around each marker's black square, metres");
     s.add_double_list("room_min", {0.0, 0.15, 0.0}).size(3).describe("room corner (x, y, z) with the smallest coordinates");
     s.add_double_list("room_max", {6.10, 6.00, 2.44}).size(3).describe(
@@ -84,6 +87,7 @@ class SimSource final : public Source {
     settings.fps = p.get_double("fps");
     settings.duration_s = p.get_double("duration_s");
     settings.color = p.get_bool("color");
+    settings.room_subsampling = p.get_string("room_detail") == "full" ? 1 : 2;
     settings.seed = static_cast<std::uint64_t>(p.get_int("seed"));
     settings.scene.marker_margin = p.get_double("marker_margin");
     settings.scene.texture_seed = static_cast<std::uint32_t>(p.get_int("texture_seed"));

@@ -6,8 +6,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+
 #include "ground_truth.hpp"
 #include "motion_blur.hpp"
+#include "planar_image.hpp"
 #include "random.hpp"
 
 namespace yolotag::sim {
@@ -29,7 +31,8 @@ FrameGenerator::FrameGenerator(const CameraModel& calibrated, const LandmarkMap&
   settings_.scene.occluder_seed = settings_.seed;
   flight_ = std::make_unique<Flight>(std::move(path), settings_.flight);
   scene_ = std::make_shared<Scene>(settings_.scene, map);
-  renderer_ = std::make_unique<Renderer>(rendering_lens(calibrated, r.distortion_scale), scene_, r.optics_blur_px);
+  renderer_ = std::make_unique<Renderer>(rendering_lens(calibrated, r.distortion_scale), scene_, r.optics_blur_px,
+                                         settings_.room_subsampling);
   SensorOptions so;
   so.vignetting = r.vignetting;
   so.read_noise = r.read_noise;
@@ -90,19 +93,25 @@ Frame FrameGenerator::frame(std::size_t k) const {
   cv::Mat sharp;
   std::vector<float> depth;
   renderer_->render(poses.mid, &sharp, &depth);
+  const double gain = exposure_gain(t);
+  if (half <= 0.0 && !sensor_->changes_image(gain)) {  // nothing after the optics (clean)
+    if (settings_.color) {
+      f.image = sharp;
+    } else {
+      cv::cvtColor(sharp, f.image, cv::COLOR_BGR2GRAY);
+    }
+    f.gt_markers = visible_markers(*scene_, renderer_->lens(), poses.mid);
+    return f;
+  }
+  // From here on the camera's planes: luma only for grey frames, 4:2:0 for colour.
+  PlanarImage image = settings_.color ? PlanarImage::yuv420_from_bgr(sharp) : PlanarImage::grey_from_bgr(sharp);
   if (half > 0.0) {
     poses.start = world_from_camera(t - half);
     poses.end = world_from_camera(t + half);
-    cv::Mat blurred;
-    apply_motion_blur(sharp, depth, *renderer_, poses, &blurred);
-    sharp = blurred;
+    apply_motion_blur(exposure_motion_field(*renderer_, depth, poses), &image);
   }
-  sensor_->apply(&sharp, exposure_gain(t), frame_rng(settings_.seed, n, kNoise).next());
-  if (settings_.color) {
-    f.image = sharp;
-  } else {
-    cv::cvtColor(sharp, f.image, cv::COLOR_BGR2GRAY);
-  }
+  sensor_->apply(&image, gain, frame_rng(settings_.seed, n, kNoise).next());
+  f.image = settings_.color ? image.to_bgr() : image.to_grey();
   f.gt_markers = visible_markers(*scene_, renderer_->lens(), poses.mid);
   return f;
 }

@@ -25,6 +25,7 @@ struct SimSettings {
   double fps = 30.0;
   double duration_s = 0.0;   // 0: one lap of the path
   bool color = true;
+  int room_subsampling = 2;  // the room cast at half resolution (Renderer); 1 = every pixel
   std::uint64_t seed = 0;
 };
 

@@ -11,9 +11,15 @@
 
 namespace yolotag::sim {
 namespace {
-constexpr int kTile = 16;
-constexpr int kPad = 40;         // border added around the sharp image: reads never leave it
-constexpr double kMaxHalf = 38;  // longest half blur, pixels
+constexpr int kTile = MotionField::kTile;
+constexpr int kPad = 40;         // border added around the sharp plane: reads never leave it
+constexpr double kMaxHalf = 38;  // longest half blur, full-resolution pixels
+constexpr int kMaxSamples = 80;
+
+struct TapSet {
+  std::ptrdiff_t offset;  // from the output sample's position in the padded plane
+  std::uint16_t w[4];     // bilinear weights (sum 256) of offset, +1 sample, +1 row, +1 both
+};
 }  // namespace
 
 Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, const ExposurePoses& poses, int col,
@@ -25,73 +31,110 @@ Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, c
   return Eigen::Vector2d(b.x - a.x, b.y - a.y);
 }
 
-void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const Renderer& renderer,
-                       const ExposurePoses& poses, cv::Mat* out) {
+MotionField exposure_motion_field(const Renderer& renderer, const std::vector<float>& depth,
+                                  const ExposurePoses& poses) {
   const CameraModel& lens = renderer.lens();
-  const RayTable& rays = renderer.rays();
+  const int w = lens.width(), h = lens.height();
+  MotionField field;
+  field.cols = (w + kTile - 1) / kTile;
+  field.rows = (h + kTile - 1) / kTile;
+  field.motion.resize(static_cast<std::size_t>(field.cols) * field.rows);
+  for (int j = 0; j < field.rows; ++j)
+    for (int i = 0; i < field.cols; ++i) {
+      const int tx = i * kTile, ty = j * kTile;
+      const int cc = tx + std::min(kTile, w - tx) / 2, cr = ty + std::min(kTile, h - ty) / 2;
+      Eigen::Vector2d v = exposure_motion(lens, renderer.rays(), poses, cc, cr, renderer.distance(poses.mid, cc, cr, depth));
+      const double len = v.norm();
+      if (len > 2 * kMaxHalf) v *= 2 * kMaxHalf / len;
+      field.motion[static_cast<std::size_t>(j) * field.cols + i] = v.cast<float>();
+    }
+  return field;
+}
+
+void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling, cv::Mat* out) {
+  const int cn = sharp.channels();
   const int w = sharp.cols, h = sharp.rows;
+  const int ts = kTile / subsampling;  // tile size in this plane's samples
   cv::Mat padded;
-  cv::copyMakeBorder(sharp, padded, kPad, kPad, kPad, kPad, cv::BORDER_REPLICATE);
-  out->create(h, w, CV_8UC3);
-  for (int ty = 0; ty < h; ty += kTile) {
-    const int th = std::min(kTile, h - ty);
-    for (int tx = 0; tx < w; tx += kTile) {
-      const int tw = std::min(kTile, w - tx);
-      const int cc = tx + tw / 2, cr = ty + th / 2;
-      Eigen::Vector2d v = exposure_motion(lens, rays, poses, cc, cr, renderer.distance(poses.mid, cc, cr, depth));
+  // ISOLATED: the plane is a view into a padded buffer, whose padding is not image.
+  cv::copyMakeBorder(sharp, padded, kPad, kPad, kPad, kPad, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+  out->create(h, w, sharp.type());
+  for (int ty = 0, tj = 0; ty < h; ty += ts, ++tj) {
+    const int th = std::min(ts, h - ty);
+    for (int tx = 0, ti = 0; tx < w; tx += ts, ++ti) {
+      const int tw = std::min(ts, w - tx);
+      const int n = cn * tw;
+      const Eigen::Vector2d v = field.at(std::min(ti, field.cols - 1), std::min(tj, field.rows - 1)).cast<double>() /
+                                static_cast<double>(subsampling);
       const double len = v.norm();
       if (len < 0.3) {
-        for (int y = 0; y < th; ++y)
-          std::copy_n(sharp.ptr<std::uint8_t>(ty + y) + 3 * tx, 3 * tw, out->ptr<std::uint8_t>(ty + y) + 3 * tx);
+        for (int y = 0; y < th; ++y) std::copy_n(sharp.ptr<std::uint8_t>(ty + y) + cn * tx, n, out->ptr<std::uint8_t>(ty + y) + cn * tx);
         continue;
       }
-      if (len > 2 * kMaxHalf) v *= 2 * kMaxHalf / len;
-      const int k_samples = std::min(static_cast<int>(std::ceil(std::min(len, 2 * kMaxHalf))) + 1, 80);
-      // Fixed point: 8-bit bilinear weights, each sample's value (<= 255) summed in 16 bits.
-      std::uint16_t acc[kTile * kTile * 3];
-      const int n = 3 * tw;
-      std::fill_n(acc, 3 * kTile * th, std::uint16_t{0});
+      const int k_samples = std::min(static_cast<int>(std::ceil(len)) + 1, kMaxSamples);
+      // The samples along the segment: offset into the padded plane and 8-bit bilinear weights.
+      TapSet taps[kMaxSamples];
       for (int k = 0; k < k_samples; ++k) {
         const double s = static_cast<double>(k) / (k_samples - 1) - 0.5;
         const double ox = s * v.x(), oy = s * v.y();
         const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
         const int fx = static_cast<int>((ox - ix) * 256.0 + 0.5), fy = static_cast<int>((oy - iy) * 256.0 + 0.5);
-        const std::uint16_t w00 = static_cast<std::uint16_t>((256 - fx) * (256 - fy) >> 8);
-        const std::uint16_t w10 = static_cast<std::uint16_t>(fx * (256 - fy) >> 8);
-        const std::uint16_t w01 = static_cast<std::uint16_t>((256 - fx) * fy >> 8);
-        const std::uint16_t w11 = static_cast<std::uint16_t>(256 - w00 - w10 - w01);
-        for (int y = 0; y < th; ++y) {
-          const std::uint8_t* s0 = padded.ptr<std::uint8_t>(ty + y + iy + kPad) + 3 * (tx + ix + kPad);
-          const std::uint8_t* s1 = s0 + padded.step[0];
-          std::uint16_t* a = acc + 3 * kTile * y;
-          int j = 0;
+        TapSet& t = taps[k];
+        t.offset = static_cast<std::ptrdiff_t>(iy) * static_cast<std::ptrdiff_t>(padded.step[0]) + cn * ix;
+        t.w[0] = static_cast<std::uint16_t>((256 - fx) * (256 - fy) >> 8);
+        t.w[1] = static_cast<std::uint16_t>(fx * (256 - fy) >> 8);
+        t.w[2] = static_cast<std::uint16_t>((256 - fx) * fy >> 8);
+        t.w[3] = static_cast<std::uint16_t>(256 - t.w[0] - t.w[1] - t.w[2]);
+      }
+      // Each output sample: the mean over the taps of the bilinear value, in 16-bit fixed point
+      // (each tap's value <= 255, at most 80 taps: the sum stays below 2^16).
+      const std::uint16_t inv = static_cast<std::uint16_t>((65536u + k_samples / 2) / k_samples);
+      const std::uint16_t round = static_cast<std::uint16_t>(k_samples / 2);
+      const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);
+      for (int y = 0; y < th; ++y) {
+        const std::uint8_t* base = padded.ptr<std::uint8_t>(ty + y + kPad) + cn * (tx + kPad);
+        std::uint8_t* o = out->ptr<std::uint8_t>(ty + y) + cn * tx;
+        int j = 0;
 #if defined(__SSE2__)
-          const __m128i zero = _mm_setzero_si128();
-          const __m128i m00 = _mm_set1_epi16(static_cast<short>(w00)), m10 = _mm_set1_epi16(static_cast<short>(w10));
-          const __m128i m01 = _mm_set1_epi16(static_cast<short>(w01)), m11 = _mm_set1_epi16(static_cast<short>(w11));
-          for (; j + 8 <= n; j += 8) {
-            auto load8 = [&](const std::uint8_t* p) {
-              return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
-            };
-            __m128i sum = _mm_mullo_epi16(load8(s0 + j), m00);
-            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + j + 3), m10));
-            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s1 + j), m01));
-            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s1 + j + 3), m11));
-            __m128i* dst = reinterpret_cast<__m128i*>(a + j);
-            _mm_storeu_si128(dst, _mm_add_epi16(_mm_loadu_si128(dst), _mm_srli_epi16(sum, 8)));
+        const __m128i zero = _mm_setzero_si128();
+        auto load8 = [&](const std::uint8_t* p) {
+          return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+        };
+        for (; j + 8 <= n; j += 8) {
+          __m128i acc = _mm_setzero_si128();
+          for (int k = 0; k < k_samples; ++k) {
+            const TapSet& t = taps[k];
+            const std::uint8_t* s0 = base + t.offset + j;
+            __m128i sum = _mm_mullo_epi16(load8(s0), _mm_set1_epi16(static_cast<short>(t.w[0])));
+            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + cn), _mm_set1_epi16(static_cast<short>(t.w[1]))));
+            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + below), _mm_set1_epi16(static_cast<short>(t.w[2]))));
+            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + below + cn), _mm_set1_epi16(static_cast<short>(t.w[3]))));
+            acc = _mm_add_epi16(acc, _mm_srli_epi16(sum, 8));
           }
+          acc = _mm_mulhi_epu16(_mm_add_epi16(acc, _mm_set1_epi16(static_cast<short>(round))),
+                                _mm_set1_epi16(static_cast<short>(inv)));
+          _mm_storel_epi64(reinterpret_cast<__m128i*>(o + j), _mm_packus_epi16(acc, acc));
+        }
 #endif
-          for (; j < n; ++j)
-            a[j] = static_cast<std::uint16_t>(a[j] + ((w00 * s0[j] + w10 * s0[j + 3] + w01 * s1[j] + w11 * s1[j + 3]) >> 8));
+        for (; j < n; ++j) {
+          std::uint32_t acc = 0;
+          for (int k = 0; k < k_samples; ++k) {
+            const TapSet& t = taps[k];
+            const std::uint8_t* s0 = base + t.offset + j;
+            acc += (t.w[0] * s0[0] + t.w[1] * s0[cn] + t.w[2] * s0[below] + t.w[3] * s0[below + cn]) >> 8;
+          }
+          o[j] = static_cast<std::uint8_t>(std::min<std::uint32_t>(((acc + round) * inv) >> 16, 255u));
         }
       }
-      const std::uint32_t inv = (65536u + k_samples / 2) / k_samples;
-      for (int y = 0; y < th; ++y) {
-        std::uint8_t* o = out->ptr<std::uint8_t>(ty + y) + 3 * tx;
-        const std::uint16_t* a = acc + 3 * kTile * y;
-        for (int j = 0; j < n; ++j) o[j] = static_cast<std::uint8_t>(std::min<std::uint32_t>((a[j] * inv + 32768u) >> 16, 255u));
-      }
     }
+  }
+}
+
+void apply_motion_blur(const MotionField& field, PlanarImage* image) {
+  cv::Mat blurred;
+  for (int i = 0; i < image->plane_count(); ++i) {
+    blur_plane(image->plane(i), field, image->subsampling(i), &blurred);
+    blurred.copyTo(image->plane(i));
   }
 }
 

@@ -6,6 +6,8 @@
 // start and the end of the exposure, and averages the sharp image along that image-space
 // segment (bilinear samples at most 1 px apart). Camera rotation, translation and vibration
 // all enter through the poses; the scene is static, so depth gives the full image motion.
+// The motion is found once per frame (MotionField) and applied to every image plane, the
+// half-resolution chroma planes with half the motion.
 
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "lens.hpp"
+#include "planar_image.hpp"
 #include "renderer.hpp"
 
 namespace yolotag::sim {
@@ -26,9 +29,25 @@ struct ExposurePoses {
 Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, const ExposurePoses& poses, int col,
                                 int row, float depth);
 
-// Blurs `sharp` (CV_8UC3) into `out`. Tiles whose motion is under 0.3 px are copied.
-// `depth` is the renderer's buffer for `sharp` (rendered at poses.mid).
-void apply_motion_blur(const cv::Mat& sharp, const std::vector<float>& depth, const Renderer& renderer,
-                       const ExposurePoses& poses, cv::Mat* out);
+// One motion vector (full-resolution pixels, end minus start) per kTile x kTile tile.
+struct MotionField {
+  static constexpr int kTile = 16;
+  int cols = 0, rows = 0;
+  std::vector<Eigen::Vector2f> motion;  // row-major, cols x rows
+  const Eigen::Vector2f& at(int tile_col, int tile_row) const {
+    return motion[static_cast<std::size_t>(tile_row) * cols + tile_col];
+  }
+};
+
+// `depth` is the renderer's buffer for the frame rendered at poses.mid.
+MotionField exposure_motion_field(const Renderer& renderer, const std::vector<float>& depth,
+                                  const ExposurePoses& poses);
+
+// Blurs one plane (CV_8UC1 or CV_8UC3) whose samples are `subsampling` full-resolution pixels
+// apart (1: the image size; 2: 4:2:0 chroma) into `out`. Tiles moving under 0.3 px are copied.
+void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling, cv::Mat* out);
+
+// Every plane of `image`, in place.
+void apply_motion_blur(const MotionField& field, PlanarImage* image);
 
 }  // namespace yolotag::sim

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -67,31 +70,63 @@ struct FaceSampler {
 
 }  // namespace
 
-Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px)
+Renderer::Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px,
+                   int room_subsampling)
     : lens_(lens),
       rays_(lens),
       scene_(std::move(scene)),
       footprint_scale_(static_cast<float>(std::sqrt(1.0 + 12.0 * optics_blur_px * optics_blur_px))) {
-  // Exact rays through the block corners (pixel coordinates multiples of kBlock; the last
+  if (room_subsampling != 1 && room_subsampling != 2) throw std::invalid_argument("room_subsampling must be 1 or 2");
+  const int w = lens_.width(), h = lens_.height();
+  room_.width = (w + room_subsampling - 1) / room_subsampling;
+  room_.height = (h + room_subsampling - 1) / room_subsampling;
+  // Raster pixel (i, j) sits where cv::resize (INTER_LINEAR) puts it in the image:
+  // x = (i + 0.5) * w / room_width - 0.5 (the identity for subsampling 1).
+  const double sx = static_cast<double>(w) / room_.width, sy = static_cast<double>(h) / room_.height;
+  room_.pixel_size = static_cast<float>(std::sqrt(sx * sy));
+  auto ray_at = [&](double i, double j) {
+    const Eigen::Vector2d n = undistort_pixel(lens_, Eigen::Vector2d((i + 0.5) * sx - 0.5, (j + 0.5) * sy - 0.5));
+    return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
+  };
+  // Exact rays through the block corners (raster coordinates multiples of kBlock; the last
   // ones may lie just outside the image, which the lens model handles).
-  blocks_x_ = (lens_.width() + kBlock - 1) / kBlock;
-  blocks_y_ = (lens_.height() + kBlock - 1) / kBlock;
-  grid_rays_.resize(3 * static_cast<std::size_t>(blocks_x_ + 1) * (blocks_y_ + 1));
-  for (int j = 0; j <= blocks_y_; ++j)
-    for (int i = 0; i <= blocks_x_; ++i) {
-      const Eigen::Vector2d n = undistort_pixel(lens_, Eigen::Vector2d(i * kBlock, j * kBlock));
-      const Eigen::Vector3d d = Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
-      const std::size_t k = 3 * (static_cast<std::size_t>(j) * (blocks_x_ + 1) + i);
-      grid_rays_[k] = static_cast<float>(d.x());
-      grid_rays_[k + 1] = static_cast<float>(d.y());
-      grid_rays_[k + 2] = static_cast<float>(d.z());
+  room_.blocks_x = (room_.width + kBlock - 1) / kBlock;
+  room_.blocks_y = (room_.height + kBlock - 1) / kBlock;
+  room_.grid_rays.resize(3 * static_cast<std::size_t>(room_.blocks_x + 1) * (room_.blocks_y + 1));
+  for (int j = 0; j <= room_.blocks_y; ++j)
+    for (int i = 0; i <= room_.blocks_x; ++i) {
+      const Eigen::Vector3d d = ray_at(i * kBlock, j * kBlock);
+      const std::size_t k = 3 * (static_cast<std::size_t>(j) * (room_.blocks_x + 1) + i);
+      room_.grid_rays[k] = static_cast<float>(d.x());
+      room_.grid_rays[k + 1] = static_cast<float>(d.y());
+      room_.grid_rays[k + 2] = static_cast<float>(d.z());
     }
+  if (room_subsampling > 1) {
+    const std::size_t n = static_cast<std::size_t>(room_.width) * room_.height;
+    room_.x.resize(n);
+    room_.y.resize(n);
+    room_.z.resize(n);
+    for (int j = 0; j < room_.height; ++j)
+      for (int i = 0; i < room_.width; ++i) {
+        const Eigen::Vector3d d = ray_at(i, j);
+        const std::size_t k = static_cast<std::size_t>(j) * room_.width + i;
+        room_.x[k] = static_cast<float>(d.x());
+        room_.y[k] = static_cast<float>(d.y());
+        room_.z[k] = static_cast<float>(d.z());
+      }
+  }
 }
 
 void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, std::vector<float>* depth) const {
   bgr->create(lens_.height(), lens_.width(), CV_8UC3);
   depth->assign(static_cast<std::size_t>(lens_.width()) * lens_.height(), std::numeric_limits<float>::infinity());
-  render_room(world_from_camera, bgr);
+  if (room_.x.empty()) {
+    render_room(world_from_camera, bgr);
+  } else {
+    cv::Mat room(room_.height, room_.width, CV_8UC3);
+    render_room(world_from_camera, &room);
+    cv::resize(room, *bgr, bgr->size(), 0, 0, cv::INTER_LINEAR);
+  }
   for (const SceneMarker& m : scene_->markers()) render_marker(m, world_from_camera, bgr, depth->data());
   for (const Occluder& o : scene_->occluders()) render_occluder(o, world_from_camera, bgr, depth->data());
 }
@@ -153,7 +188,8 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
   const Eigen::Vector3f o = world_from_camera.translation().cast<float>();
   const Eigen::Vector3f lo = scene_->options().room_lo.cast<float>();
   const Eigen::Vector3f hi = scene_->options().room_hi.cast<float>();
-  const float f_inv = static_cast<float>(1.0 / std::sqrt(lens_.fx() * lens_.fy()));
+  // Raster pixels per radian: the image's, divided by the raster's pixel size.
+  const float f_inv = static_cast<float>(room_.pixel_size / std::sqrt(lens_.fx() * lens_.fy()));
 
   FaceSampler fs[6];
   for (int f = 0; f < 6; ++f) {
@@ -178,24 +214,24 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
   };
 
   // Exact hits on the block-corner grid.
-  const int gw = blocks_x_ + 1, gh = blocks_y_ + 1;
+  const int gw = room_.blocks_x + 1, gh = room_.blocks_y + 1;
   std::vector<RoomHit> grid(static_cast<std::size_t>(gw) * gh);
   for (int j = 0; j < gh; ++j)
     for (int i = 0; i < gw; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * gw + i;
       float d[3];
-      world_dir(grid_rays_[3 * k], grid_rays_[3 * k + 1], grid_rays_[3 * k + 2], d);
+      world_dir(room_.grid_rays[3 * k], room_.grid_rays[3 * k + 1], room_.grid_rays[3 * k + 2], d);
       grid[k] = cast_room(d, o, lo, hi, fs);
     }
 
-  const int w = lens_.width(), h = lens_.height();
-  const float* rx = rays_.x();
-  const float* ry = rays_.y();
-  const float* rz = rays_.z();
+  const int w = room_.width, h = room_.height;
+  const float* rx = room_.x.empty() ? rays_.x() : room_.x.data();
+  const float* ry = room_.y.empty() ? rays_.y() : room_.y.data();
+  const float* rz = room_.z.empty() ? rays_.z() : room_.z.data();
   constexpr float kInvB = 1.f / kBlock;
-  for (int by = 0; by < blocks_y_; ++by) {
+  for (int by = 0; by < room_.blocks_y; ++by) {
     const int y0 = by * kBlock, y1 = std::min(y0 + kBlock, h);
-    for (int bx = 0; bx < blocks_x_; ++bx) {
+    for (int bx = 0; bx < room_.blocks_x; ++bx) {
       const int x0 = bx * kBlock, x1 = std::min(x0 + kBlock, w);
       const RoomHit& c00 = grid[static_cast<std::size_t>(by) * gw + bx];
       const RoomHit& c10 = grid[static_cast<std::size_t>(by) * gw + bx + 1];
@@ -383,19 +419,43 @@ void Renderer::render_occluder(const Occluder& occ, const Eigen::Isometry3d& wor
     corners.emplace_back(k & 1 ? occ.hi.x() : occ.lo.x(), k & 2 ? occ.hi.y() : occ.lo.y(), k & 4 ? occ.hi.z() : occ.lo.z());
   int x0, y0, x1, y1;
   if (!image_bounds(corners, world_from_camera, &x0, &y0, &x1, &y1)) return;
-  const Eigen::Matrix3d R = world_from_camera.linear();
-  const Eigen::Vector3d o = world_from_camera.translation();
+  // Slab test in float, the box relative to the camera centre (Occluder::intersect's logic).
+  const Eigen::Matrix3f R = world_from_camera.linear().cast<float>();
+  const Eigen::Vector3f lo = (occ.lo - world_from_camera.translation()).cast<float>();
+  const Eigen::Vector3f hi = (occ.hi - world_from_camera.translation()).cast<float>();
   const int w = lens_.width();
+  const float* rx = rays_.x();
+  const float* ry = rays_.y();
+  const float* rz = rays_.z();
   for (int row = y0; row < y1; ++row) {
     std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
     for (int col = x0; col < x1; ++col) {
       const std::size_t i = static_cast<std::size_t>(row) * w + col;
-      const Eigen::Vector3d d = R * rays_.ray(col, row);
-      int face;
-      const double t = occ.intersect(o, d, &face);
-      if (t <= 0.0 || t >= depth[i]) continue;
+      float t0 = -1e30f, t1 = 1e30f;
+      int face = -1;
+      bool miss = false;
+      for (int a = 0; a < 3; ++a) {
+        const float d = R(a, 0) * rx[i] + R(a, 1) * ry[i] + R(a, 2) * rz[i];
+        if (std::abs(d) < 1e-9f) {
+          if (lo[a] > 0.f || hi[a] < 0.f) miss = true;
+          continue;
+        }
+        const float inv = 1.f / d;
+        float ta = lo[a] * inv, tb = hi[a] * inv;
+        int fa = 2 * a;
+        if (ta > tb) {
+          std::swap(ta, tb);
+          fa = 2 * a + 1;
+        }
+        if (ta > t0) {
+          t0 = ta;
+          face = fa;
+        }
+        t1 = std::min(t1, tb);
+      }
+      if (miss || t0 > t1 || t0 <= 0.f || t0 >= depth[i]) continue;
       for (int ch = 0; ch < 3; ++ch) out[3 * col + ch] = static_cast<std::uint8_t>(std::min(occ.face_bgr[face][ch], 255.f));
-      depth[i] = static_cast<float>(t);
+      depth[i] = t0;
     }
   }
 }

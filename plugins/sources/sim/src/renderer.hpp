@@ -4,7 +4,9 @@
 //
 // How: per-pixel ray casting with rays undistorted once (RayTable). The room is a box, so
 // each ray leaves it through exactly one face: three plane distances, the nearest wins, one
-// bilinear fetch from that face's mip level chosen by the pixel's footprint. Markers are
+// bilinear fetch from that face's mip level chosen by the pixel's footprint. The room can be
+// cast at half resolution each way and upsampled bilinearly (room_subsampling 2): its
+// textures are smooth, and the fetches are most of the render time. Markers are
 // drawn over their image bounding box with exact area sampling of the pixel footprint in
 // cell space (MarkerTexture::box_mean), blended by coverage with what lies behind them.
 // Occluders are drawn last, depth tested.
@@ -25,7 +27,9 @@ class Renderer {
   // optics_blur_px: sigma of the lens' point-spread function. It is applied where the scene
   // has sharp detail — the printed sheets — by widening their area-sampling box to the same
   // variance (box width sqrt(1 + 12 sigma^2) pixels); the room's textures are band-limited.
-  Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px = 0.0);
+  // room_subsampling: 1 casts the room at every pixel, 2 on a half-resolution raster.
+  Renderer(const CameraModel& lens, std::shared_ptr<const Scene> scene, double optics_blur_px = 0.0,
+           int room_subsampling = 1);
 
   // world_from_camera: the optical frame (x right, y down, z forward) in the world.
   // bgr: CV_8UC3, (re)allocated to the lens size; depth: metres along each pixel's ray to the
@@ -39,6 +43,14 @@ class Renderer {
   const Scene& scene() const { return *scene_; }
 
  private:
+  // The raster the room is cast on: its size, the rays through its pixels and block corners,
+  // and its pixel size in image pixels.
+  struct RoomRaster {
+    int width = 0, height = 0, blocks_x = 0, blocks_y = 0;
+    float pixel_size = 1.f;
+    std::vector<float> grid_rays;   // xyz of the rays through the block corners
+    std::vector<float> x, y, z;     // per-pixel rays (empty: the RayTable's)
+  };
   void render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr) const;
   void render_marker(const SceneMarker& marker, const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr,
                      float* depth) const;
@@ -54,8 +66,7 @@ class Renderer {
   RayTable rays_;
   std::shared_ptr<const Scene> scene_;
   float footprint_scale_ = 1.f;
-  int blocks_x_ = 0, blocks_y_ = 0;
-  std::vector<float> grid_rays_;  // xyz of the rays through the block corners
+  RoomRaster room_;
 };
 
 }  // namespace yolotag::sim

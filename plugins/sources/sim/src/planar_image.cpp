@@ -1,0 +1,83 @@
+#include "planar_image.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace yolotag::sim {
+namespace {
+int round_up(int v, int m) { return (v + m - 1) / m * m; }
+}  // namespace
+
+void PlanarImage::allocate(int width, int height, bool chroma) {
+  luma_buf_.create(round_up(height, 16), round_up(width, 16), CV_8UC1);
+  luma_ = luma_buf_(cv::Rect(0, 0, width, height));
+  if (chroma) {
+    const int cw = (width + 1) / 2, ch = (height + 1) / 2;
+    for (int k = 0; k < 2; ++k) {
+      chroma_buf_[k].create(round_up(ch, 8), round_up(cw, 8), CV_8UC1);
+      chroma_[k] = chroma_buf_[k](cv::Rect(0, 0, cw, ch));
+    }
+  }
+}
+
+PlaneCoding PlanarImage::coding(int i) const {
+  if (!limited_range_) return {0.f, 1.f};
+  // BT.601 limited range: luma 16..235, chroma 128 +- 112.
+  return i == 0 ? PlaneCoding{16.f, 219.f / 255.f} : PlaneCoding{128.f, 224.f / 255.f};
+}
+
+PlanarImage PlanarImage::grey_from_bgr(const cv::Mat& bgr) {
+  PlanarImage p;
+  p.allocate(bgr.cols, bgr.rows, false);
+  cv::cvtColor(bgr, p.luma_, cv::COLOR_BGR2GRAY);
+  return p;
+}
+
+PlanarImage PlanarImage::yuv420_from_bgr(const cv::Mat& bgr) {
+  PlanarImage p;
+  p.limited_range_ = true;
+  p.allocate(bgr.cols, bgr.rows, true);
+  cv::Mat even = bgr;
+  if (bgr.cols % 2 || bgr.rows % 2)
+    cv::copyMakeBorder(bgr, even, 0, bgr.rows % 2, 0, bgr.cols % 2, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+  cv::Mat i420;  // (h * 3/2) x w: Y, then U (h/2 x w/2, packed), then V
+  cv::cvtColor(even, i420, cv::COLOR_BGR2YUV_I420);
+  const int w = even.cols, h = even.rows, cw = w / 2, ch = h / 2;
+  i420.rowRange(0, bgr.rows).colRange(0, bgr.cols).copyTo(p.luma_);
+  cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)).copyTo(p.chroma_[0]);
+  cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch).copyTo(p.chroma_[1]);
+  return p;
+}
+
+PlanarImage PlanarImage::clone() const {
+  PlanarImage p;
+  p.limited_range_ = limited_range_;
+  p.allocate(width(), height(), has_chroma());
+  for (int i = 0; i < plane_count(); ++i) plane(i).copyTo(p.plane(i));
+  return p;
+}
+
+cv::Mat PlanarImage::to_grey() const { return luma_.clone(); }
+
+cv::Mat PlanarImage::to_bgr() const {
+  if (!has_chroma()) {
+    cv::Mat bgr;
+    cv::cvtColor(luma_, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
+  const int cw = chroma_[0].cols, ch = chroma_[0].rows, w = 2 * cw, h = 2 * ch;
+  cv::Mat i420(h * 3 / 2, w, CV_8UC1);
+  cv::Mat y = i420.rowRange(0, h);
+  if (w == luma_.cols && h == luma_.rows) {
+    luma_.copyTo(y);
+  } else {
+    cv::copyMakeBorder(luma_, y, 0, h - luma_.rows, 0, w - luma_.cols, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+  }
+  chroma_[0].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)));
+  chroma_[1].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch));
+  cv::Mat bgr;
+  cv::cvtColor(i420, bgr, cv::COLOR_YUV2BGR_I420);
+  if (w != luma_.cols || h != luma_.rows) return bgr(cv::Rect(0, 0, luma_.cols, luma_.rows)).clone();
+  return bgr;
+}
+
+}  // namespace yolotag::sim

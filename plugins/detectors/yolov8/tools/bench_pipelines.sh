@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Whole pipelines side by side on the same frames (issue: "the yolov8 pipeline at least as fast
+# as the apriltag decimate-1 pipeline on the same frames, while finding more markers"):
+#   1. the sim renders held-out test flights (seeds 3000x, never used in training) into ROS
+#      bags, once: raw colour frames, camera_info, ground truth;
+#   2. each pipeline (pipelines/bench/replay_*.yaml: bag -> detector -> epnp -> butterworth ->
+#      csv) replays every bag, REPEAT times, the pipelines interleaved run by run;
+#   3. a table: median FPS over the repeats, detections, valid poses, ATE against the bag's
+#      ground truth.
+#
+#   plugins/detectors/yolov8/tools/bench_pipelines.sh [OUT_DIR] [REPEAT]   (default out/bench_pipelines 3)
+#
+# Environment: YOLOTAG_BIN (default build/bin), DURATION_S (seconds per flight, default 20).
+# The bags are kept in OUT_DIR and reused.
+set -euo pipefail
+cd "$(dirname "$0")/../../../.."
+OUT=${1:-out/bench_pipelines}
+REPEAT=${2:-3}
+BIN=${YOLOTAG_BIN:-build/bin}
+mkdir -p "$OUT"
+flights=(paper:spiral_eight:30001 paper:rect_eight:30002 hard:spiral_eight:30003 hard:rect_eight:30004)
+pipes=(apriltag_d1 yolov8)
+
+for f in "${flights[@]}"; do
+  IFS=: read -r preset traj seed <<<"$f"
+  bag="$OUT/${preset}_${traj}.bag"
+  if [ ! -s "$bag" ]; then
+    echo "bench_pipelines: recording $bag" >&2
+    "$BIN/yolotag-run" pipelines/bench/record_flight.yaml --set source.preset="$preset" \
+      --set source.trajectory="$traj" --set source.seed="$seed" --set source.texture_seed="$seed" \
+      --set source.duration_s="${DURATION_S:-20}" --set sinks.0.path="$PWD/$bag" >/dev/null
+  fi
+done
+
+results="$OUT/results.jsonl"
+: >"$results"
+for rep in $(seq 1 "$REPEAT"); do
+  for f in "${flights[@]}"; do
+    IFS=: read -r preset traj seed <<<"$f"
+    bag="$PWD/$OUT/${preset}_${traj}.bag"
+    for p in "${pipes[@]}"; do
+      run="$OUT/runs/$p/${preset}_${traj}_$rep"
+      mkdir -p "$run"
+      "$BIN/yolotag-run" "pipelines/bench/replay_$p.yaml" --set source.path="$bag" \
+        --set sinks.0.path="$PWD/$run/poses.csv" --stats-json "$run/stats.json" >/dev/null 2>"$run/stderr.txt"
+      "$BIN/yolotag-eval" "$run/poses.csv" --json >"$run/eval.json"
+      /usr/bin/python3 - "$p" "$preset" "$traj" "$rep" "$run" >>"$results" <<'PY'
+import json, sys
+p, preset, traj, rep, run = sys.argv[1:]
+s = json.load(open(run + "/stats.json")); e = json.load(open(run + "/eval.json"))
+print(json.dumps({"pipeline": p, "preset": preset, "trajectory": traj, "repeat": int(rep),
+                  "frames": s["frames"], "fps": s["fps"], "detections": s["detections"],
+                  "valid_poses": s["valid_poses"], "detector_median_ms": s["stages"]["detector"]["median_ms"],
+                  "ate_3d": e["ate_rmse_3d"], "availability": e["availability"]}))
+PY
+      echo "bench_pipelines: $p $preset $traj run $rep: $(tail -1 "$results")" >&2
+    done
+  done
+done
+
+/usr/bin/python3 - "$results" <<'PY'
+import json, statistics, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+keys = sorted({(r["preset"], r["trajectory"]) for r in rows}, key=lambda k: (k[0] != "paper", k[1]))
+print("| flight | pipeline | frames | FPS (median of %d) | detector ms (median) | detections | valid poses | ATE 3-D cm |"
+      % max(r["repeat"] for r in rows))
+print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+ratios = []
+for k in keys:
+    fps = {}
+    for p in ["apriltag_d1", "yolov8"]:
+        rs = [r for r in rows if (r["preset"], r["trajectory"]) == k and r["pipeline"] == p]
+        if not rs:
+            continue
+        fps[p] = statistics.median(r["fps"] for r in rs)
+        print("| %s %s | %s | %d | %.1f | %.1f | %d | %d | %.2f |" % (
+            k[0], k[1], p, rs[0]["frames"], fps[p], statistics.median(r["detector_median_ms"] for r in rs),
+            rs[0]["detections"], rs[0]["valid_poses"], 100 * rs[0]["ate_3d"]))
+    if len(fps) == 2:
+        ratios.append(fps["yolov8"] / fps["apriltag_d1"])
+if ratios:
+    print("\nyolov8 / apriltag_d1 FPS per flight: " + ", ".join("%.2f" % r for r in ratios))
+PY

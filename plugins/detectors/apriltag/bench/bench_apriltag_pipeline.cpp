@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,18 +45,36 @@ struct Options {
   std::string format = "png";
 };
 
+constexpr const char* kUsage =
+    "usage: bench_apriltag_pipeline [--frames N] [--dir FOLDER] [--threads T] [--decimate D] [--repeats R]\n"
+    "                               [--format png|pgm]\n";
+
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--frames") o.frames = std::stoi(v);
-    else if (k == "--dir") o.dir = v;
-    else if (k == "--threads") o.threads = std::stoi(v);
-    else if (k == "--decimate") o.decimate = std::stod(v);
-    else if (k == "--repeats") o.repeats = std::stoi(v);
-    else if (k == "--format") o.format = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+  for (int i = 1; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (k == "--help" || k == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "option %s needs a value\n%s", k.c_str(), kUsage);
+      std::exit(2);
+    }
+    const std::string v = argv[i + 1];
+    try {
+      if (k == "--frames") o.frames = std::stoi(v);
+      else if (k == "--dir") o.dir = v;
+      else if (k == "--threads") o.threads = std::stoi(v);
+      else if (k == "--decimate") o.decimate = std::stod(v);
+      else if (k == "--repeats") o.repeats = std::stoi(v);
+      else if (k == "--format") o.format = v;
+      else {
+        std::fprintf(stderr, "unknown option %s\n%s", k.c_str(), kUsage);
+        std::exit(2);
+      }
+    } catch (const std::logic_error&) {  // std::stoi / std::stod: not a number, out of range
+      std::fprintf(stderr, "option %s: '%s' is not a number\n", k.c_str(), v.c_str());
       std::exit(2);
     }
   }

@@ -117,6 +117,32 @@ TEST(Yolov8Detector, BoxCornersModeGivesTheBoxCorners) {
   }
 }
 
+TEST(Yolov8Detector, MarkersCutByTheImageEdgeAreDroppedUnlessDecoded) {
+  // A frame cropped so that its leftmost marker loses a third of its width: it cannot decode,
+  // and the network's corners for it are guesses. By default (edge_margin_px 10) no detection
+  // comes from near the cut; with the check off the network's guess is returned.
+  const TestFrame f = load_frames("clean_").at(0);
+  const GtMarker* left = nullptr;
+  for (const GtMarker& m : f.markers)
+    if (m.all_visible && (!left || m.corners[0].x < left->corners[0].x)) left = &m;
+  ASSERT_NE(left, nullptr);
+  const double x0 = left->corners[0].x, x1 = left->corners[1].x;
+  const int cut = static_cast<int>(x0 + 0.35 * (x1 - x0));
+  yolotag::Frame frame;
+  frame.image = f.image.colRange(cut, f.image.cols).clone();
+  auto near_left = [](const std::vector<yolotag::Detection>& dets) {
+    int n = 0;
+    for (const auto& d : dets) n += d.box.x < 10.0 ? 1 : 0;
+    return n;
+  };
+  PluginHarness keep("plugin: yolov8\nedge_margin_px: 0\nmodel: " + kModel, PluginKind::kDetector);
+  PluginHarness drop("plugin: yolov8\nmodel: " + kModel, PluginKind::kDetector);
+  const auto kept = keep.detect(frame), dropped = drop.detect(frame);
+  ASSERT_GE(near_left(kept), 1) << "the network should still find the cut marker";
+  EXPECT_EQ(near_left(dropped), 0);
+  EXPECT_EQ(dropped.size() + near_left(kept), kept.size());  // nothing else changes
+}
+
 TEST(Yolov8Detector, OtherInputSizesAndGreyImagesWork) {
   PluginHarness h("plugin: yolov8\ninput_size: [512, 288]\nmodel: " + kModel, PluginKind::kDetector);
   const auto frames = load_frames("clean_");

@@ -1,9 +1,12 @@
 // Render speed of the sim source, one thread, at the Bebop2's 856x480.
 //   build/bin/bench_sim --benchmark_min_time=2
-// FPS counters are frames per CPU second of this thread (what one core sustains).
+// FPS counters are frames per CPU second (what one core sustains). OpenCV's own thread pool
+// (cv::resize, cv::cvtColor) is switched off so that the process uses one core.
 #include <benchmark/benchmark.h>
 
 #include <memory>
+
+#include <opencv2/core/utility.hpp>
 
 #include "frame_generator.hpp"
 #include "motion_blur.hpp"
@@ -25,7 +28,10 @@ struct World {
 };
 
 const World& world() {
-  static const World w;
+  static const World w = [] {
+    cv::setNumThreads(1);
+    return World{};
+  }();
   return w;
 }
 

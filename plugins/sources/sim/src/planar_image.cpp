@@ -20,9 +20,9 @@ void PlanarImage::allocate(int width, int height, bool chroma) {
 }
 
 PlaneCoding PlanarImage::coding(int i) const {
-  if (!limited_range_) return {0.f, 1.f};
+  if (!limited_range_) return {0.f, 1.f, 0.f, 255.f};
   // BT.601 limited range: luma 16..235, chroma 128 +- 112.
-  return i == 0 ? PlaneCoding{16.f, 219.f / 255.f} : PlaneCoding{128.f, 224.f / 255.f};
+  return i == 0 ? PlaneCoding{16.f, 219.f / 255.f, 16.f, 235.f} : PlaneCoding{128.f, 224.f / 255.f, 16.f, 240.f};
 }
 
 PlanarImage PlanarImage::grey_from_bgr(const cv::Mat& bgr) {

@@ -13,10 +13,12 @@ namespace yolotag::sim {
 
 // How a plane's 8-bit code maps to the signal the sensor model acts on:
 // code = offset + scale * signal, signal in grey levels of the 8-bit BGR image (for chroma,
-// signed: 0 = no colour).
+// signed: 0 = no colour). [lo, hi] is the code range of the signal's range (black to white),
+// where a sensor clips.
 struct PlaneCoding {
   float offset = 0.f;
   float scale = 1.f;
+  float lo = 0.f, hi = 255.f;
 };
 
 class PlanarImage {

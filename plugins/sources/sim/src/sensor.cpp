@@ -43,7 +43,7 @@ void process_row(std::uint8_t* p, int n, const float* col, float ky, PlaneCoding
   if (!noise.table) {
     for (int i = 0; i < n; ++i) {
       const float v = c.offset + (p[i] - c.offset) * (col[i] * ky);
-      p[i] = static_cast<std::uint8_t>(std::min(std::max(v + 0.5f, 0.f), 255.f));
+      p[i] = static_cast<std::uint8_t>(std::min(std::max(v, c.lo), c.hi) + 0.5f);
     }
     return;
   }
@@ -55,7 +55,9 @@ void process_row(std::uint8_t* p, int n, const float* col, float ky, PlaneCoding
     const float k = col[i] * ky;
     const float signal = std::max((light[i * kLightStep] - light_c.offset) * inv_light * k, 0.f);
     const float v = c.offset + (p[i] - c.offset) * k + std::sqrt(noise.read2 + noise.shot * signal) * (nz[i] * amp);
-    p[i] = static_cast<std::uint8_t>(std::min(std::max(v + 0.5f, 0.f), 255.f));
+    // Clipped at black and white in the signal's terms, so that grey and colour frames clip
+    // alike (the limited-range luma has room below black that a sensor does not).
+    p[i] = static_cast<std::uint8_t>(std::min(std::max(v, c.lo), c.hi) + 0.5f);
   }
 }
 }  // namespace

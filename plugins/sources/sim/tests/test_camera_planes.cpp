@@ -82,6 +82,29 @@ TEST(CameraPlanes, GreyFramesHaveTheNoiseOfTheGreyConversionOfColourFrames) {
   EXPECT_GT(cv::norm(frame(true, 5), frame(true, 6), cv::NORM_INF), 0.0);
 }
 
+TEST(CameraPlanes, GreyAndColourFramesClipAtBlackAlike) {
+  // Near black the noise is clipped (a sensor has no values below black); limited-range luma
+  // has codes below black, which the sensor must not use, or colour frames would come out
+  // darker and noisier there than grey ones.
+  const cv::Mat dark(240, 320, CV_8UC3, cv::Scalar(3, 3, 3));
+  ys::SensorOptions o;
+  o.read_noise = 6.0;
+  const ys::Sensor sensor(dark.cols, dark.rows, o);
+  ys::PlanarImage g = ys::PlanarImage::grey_from_bgr(dark), c = ys::PlanarImage::yuv420_from_bgr(dark);
+  sensor.apply(&g, 1.0, 3);
+  sensor.apply(&c, 1.0, 3);
+  cv::Mat c_grey;
+  cv::cvtColor(c.to_bgr(), c_grey, cv::COLOR_BGR2GRAY);
+  const double mg = cv::mean(g.to_grey())[0], mc = cv::mean(c_grey)[0];
+  EXPECT_GT(mg, 3.3);  // clipping at 0 lifts the mean of sigma-4 noise around 3 (to ~3.5)
+  // The BGR conversion clips each channel again (luma plus chroma noise), lifting the colour
+  // frame's dark mean a little more (measured: 3.57 grey, 4.20 colour).
+  EXPECT_NEAR(mc, mg, 1.0);
+  double lowest = 0;
+  cv::minMaxLoc(c.plane(0), &lowest);
+  EXPECT_GE(lowest, 16.0);  // no luma code below black
+}
+
 TEST(CameraPlanes, JpegRoundTripIsLossyCodingThatKeepsTheImage) {
   cv::Mat bgr = smooth_bgr(856, 480);
   cv::Mat noise(bgr.size(), CV_8UC3);

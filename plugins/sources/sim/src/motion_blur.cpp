@@ -91,7 +91,62 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
       const std::uint16_t inv = static_cast<std::uint16_t>((65536u + k_samples / 2) / k_samples);
       const std::uint16_t round = static_cast<std::uint16_t>(k_samples / 2);
       const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);
-      for (int y = 0; y < th; ++y) {
+      int y0 = 0;
+#if defined(__SSE2__)
+      // Single-channel tiles of 8 or 16 samples (every plane but the last, partial column of
+      // tiles): two rows at a time, so each tap reads three source rows instead of four, and
+      // each row with one load for the samples and one for their right neighbours. The same
+      // arithmetic as the general loop below, so the same result to the bit.
+      if (cn == 1 && (tw == 16 || tw == 8)) {
+        const __m128i zero = _mm_setzero_si128();
+        const __m128i vround = _mm_set1_epi16(static_cast<short>(round)), vinv = _mm_set1_epi16(static_cast<short>(inv));
+        for (; y0 + 2 <= th; y0 += 2) {
+          const std::uint8_t* base = padded.ptr<std::uint8_t>(ty + y0 + kPad) + (tx + kPad);
+          __m128i acc[2][2] = {{zero, zero}, {zero, zero}};  // [row][low/high 8 samples]
+          for (int k = 0; k < k_samples; ++k) {
+            const TapSet& t = taps[k];
+            const std::uint8_t* p = base + t.offset;
+            const __m128i w0 = _mm_set1_epi16(static_cast<short>(t.w[0])), w1 = _mm_set1_epi16(static_cast<short>(t.w[1]));
+            const __m128i w2 = _mm_set1_epi16(static_cast<short>(t.w[2])), w3 = _mm_set1_epi16(static_cast<short>(t.w[3]));
+            __m128i here[3], right[3];  // source rows r, r + 1, r + 2
+            for (int r = 0; r < 3; ++r) {
+              const std::uint8_t* q = p + r * below;
+              if (tw == 16) {
+                here[r] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
+                right[r] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 1));
+              } else {
+                here[r] = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
+                right[r] = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + 1));
+              }
+            }
+            for (int half = 0; half < (tw == 16 ? 2 : 1); ++half) {
+              auto widen = [&](__m128i v) { return half ? _mm_unpackhi_epi8(v, zero) : _mm_unpacklo_epi8(v, zero); };
+              const __m128i a0 = widen(here[0]), a1 = widen(right[0]);
+              const __m128i b0 = widen(here[1]), b1 = widen(right[1]);
+              const __m128i c0 = widen(here[2]), c1 = widen(right[2]);
+              const __m128i bw0 = _mm_mullo_epi16(b0, w0), bw1 = _mm_mullo_epi16(b1, w1);
+              __m128i top = _mm_add_epi16(_mm_mullo_epi16(a0, w0), _mm_mullo_epi16(a1, w1));
+              top = _mm_add_epi16(top, _mm_add_epi16(_mm_mullo_epi16(b0, w2), _mm_mullo_epi16(b1, w3)));
+              __m128i bottom = _mm_add_epi16(bw0, bw1);
+              bottom = _mm_add_epi16(bottom, _mm_add_epi16(_mm_mullo_epi16(c0, w2), _mm_mullo_epi16(c1, w3)));
+              acc[0][half] = _mm_add_epi16(acc[0][half], _mm_srli_epi16(top, 8));
+              acc[1][half] = _mm_add_epi16(acc[1][half], _mm_srli_epi16(bottom, 8));
+            }
+          }
+          for (int r = 0; r < 2; ++r) {
+            std::uint8_t* o = out->ptr<std::uint8_t>(ty + y0 + r) + tx;
+            const __m128i lo = _mm_mulhi_epu16(_mm_add_epi16(acc[r][0], vround), vinv);
+            if (tw == 16) {
+              const __m128i hi = _mm_mulhi_epu16(_mm_add_epi16(acc[r][1], vround), vinv);
+              _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm_packus_epi16(lo, hi));
+            } else {
+              _mm_storel_epi64(reinterpret_cast<__m128i*>(o), _mm_packus_epi16(lo, lo));
+            }
+          }
+        }
+      }
+#endif
+      for (int y = y0; y < th; ++y) {
         const std::uint8_t* base = padded.ptr<std::uint8_t>(ty + y + kPad) + cn * (tx + kPad);
         std::uint8_t* o = out->ptr<std::uint8_t>(ty + y) + cn * tx;
         int j = 0;

@@ -51,7 +51,7 @@ install(TARGETS yolotag-eval yolotag-ab RUNTIME DESTINATION ${CMAKE_INSTALL_BIND
 
 # Benchmark of the curve distances (not a test: run it by hand).
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(YOLOTAG_BUILD_TESTS AND benchmark_FOUND)
   add_executable(bench_curve_distance bench/bench_curve_distance.cpp)
   target_link_libraries(bench_curve_distance PRIVATE yolotag_eval benchmark::benchmark)
 endif()

@@ -93,6 +93,7 @@ Frame FrameGenerator::frame(std::size_t k) const {
   cv::Mat sharp;
   std::vector<float> depth;
   renderer_->render(poses.mid, &sharp, &depth);
+  f.gt_markers = visible_markers(*scene_, renderer_->lens(), poses.mid);
   const double gain = exposure_gain(t);
   if (half <= 0.0 && !sensor_->changes_image(gain)) {  // nothing after the optics (clean)
     if (settings_.color) {
@@ -100,7 +101,6 @@ Frame FrameGenerator::frame(std::size_t k) const {
     } else {
       cv::cvtColor(sharp, f.image, cv::COLOR_BGR2GRAY);
     }
-    f.gt_markers = visible_markers(*scene_, renderer_->lens(), poses.mid);
     return f;
   }
   // From here on the camera's planes: luma only for grey frames, 4:2:0 for colour.
@@ -112,7 +112,6 @@ Frame FrameGenerator::frame(std::size_t k) const {
   }
   sensor_->apply(&image, gain, frame_rng(settings_.seed, n, kNoise).next());
   f.image = settings_.color ? image.to_bgr() : image.to_grey();
-  f.gt_markers = visible_markers(*scene_, renderer_->lens(), poses.mid);
   return f;
 }
 

@@ -22,13 +22,21 @@ struct TapSet {
 };
 }  // namespace
 
+namespace {
+// exposure_motion with the start and end poses already inverted (once per frame, not per tile).
+Eigen::Vector2d motion_of(const CameraModel& lens, const Eigen::Vector3d& p_world,
+                          const Eigen::Isometry3d& start_from_world, const Eigen::Isometry3d& end_from_world) {
+  cv::Point2d a, b;
+  if (!lens.project(start_from_world * p_world, &a) || !lens.project(end_from_world * p_world, &b))
+    return Eigen::Vector2d::Zero();
+  return Eigen::Vector2d(b.x - a.x, b.y - a.y);
+}
+}  // namespace
+
 Eigen::Vector2d exposure_motion(const CameraModel& lens, const RayTable& rays, const ExposurePoses& poses, int col,
                                 int row, float depth) {
   const Eigen::Vector3d p_world = poses.mid * (rays.ray(col, row) * static_cast<double>(depth));
-  cv::Point2d a, b;
-  if (!lens.project(poses.start.inverse() * p_world, &a) || !lens.project(poses.end.inverse() * p_world, &b))
-    return Eigen::Vector2d::Zero();
-  return Eigen::Vector2d(b.x - a.x, b.y - a.y);
+  return motion_of(lens, p_world, poses.start.inverse(), poses.end.inverse());
 }
 
 MotionField exposure_motion_field(const Renderer& renderer, const std::vector<float>& depth,
@@ -39,11 +47,14 @@ MotionField exposure_motion_field(const Renderer& renderer, const std::vector<fl
   field.cols = (w + kTile - 1) / kTile;
   field.rows = (h + kTile - 1) / kTile;
   field.motion.resize(static_cast<std::size_t>(field.cols) * field.rows);
+  const Eigen::Isometry3d start_from_world = poses.start.inverse(), end_from_world = poses.end.inverse();
   for (int j = 0; j < field.rows; ++j)
     for (int i = 0; i < field.cols; ++i) {
       const int tx = i * kTile, ty = j * kTile;
       const int cc = tx + std::min(kTile, w - tx) / 2, cr = ty + std::min(kTile, h - ty) / 2;
-      Eigen::Vector2d v = exposure_motion(lens, renderer.rays(), poses, cc, cr, renderer.distance(poses.mid, cc, cr, depth));
+      const float d = renderer.distance(poses.mid, cc, cr, depth);
+      const Eigen::Vector3d p_world = poses.mid * (renderer.rays().ray(cc, cr) * static_cast<double>(d));
+      Eigen::Vector2d v = motion_of(lens, p_world, start_from_world, end_from_world);
       const double len = v.norm();
       if (len > 2 * kMaxHalf) v *= 2 * kMaxHalf / len;
       field.motion[static_cast<std::size_t>(j) * field.cols + i] = v.cast<float>();

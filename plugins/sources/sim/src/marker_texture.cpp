@@ -35,7 +35,8 @@ MarkerTexture::MarkerTexture(const TagPattern& pattern, double size, double marg
                       F_[(y - 1) * n + x - 1];
 }
 
-double MarkerTexture::integral(double x, double y) const {
+// Inlined into box_mean (its only caller, four times per pixel on a sheet edge).
+__attribute__((always_inline)) inline double MarkerTexture::integral(double x, double y) const {
   // The integral of a piecewise-constant function is bilinear inside each cell, so bilinear
   // interpolation of the corner table is exact.
   const int n = grid_ + 1;

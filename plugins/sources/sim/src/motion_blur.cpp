@@ -8,6 +8,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define YOLOTAG_SIM_AVX2 1
+#endif
 
 namespace yolotag::sim {
 namespace {
@@ -21,6 +25,143 @@ struct TapSet {
   std::uint16_t w[4];     // bilinear weights (sum 256) of offset, +1 sample, +1 row, +1 both
 };
 }  // namespace
+
+namespace {
+// The samples along the segment s * v, s in [-1/2, 1/2] (k_samples of them, evenly spaced):
+// offset into the padded plane and 8-bit bilinear weights.
+void fill_tap(int k, int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* t) {
+  const double s = static_cast<double>(k) / (k_samples - 1) - 0.5;
+  const double ox = s * vx, oy = s * vy;
+  const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
+  const int fx = static_cast<int>((ox - ix) * 256.0 + 0.5), fy = static_cast<int>((oy - iy) * 256.0 + 0.5);
+  t->offset = static_cast<std::ptrdiff_t>(iy) * step + cn * ix;
+  t->w[0] = static_cast<std::uint16_t>((256 - fx) * (256 - fy) >> 8);
+  t->w[1] = static_cast<std::uint16_t>(fx * (256 - fy) >> 8);
+  t->w[2] = static_cast<std::uint16_t>((256 - fx) * fy >> 8);
+  t->w[3] = static_cast<std::uint16_t>(256 - t->w[0] - t->w[1] - t->w[2]);
+}
+}  // namespace
+
+#if defined(YOLOTAG_SIM_AVX2)
+namespace {
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+#define YOLOTAG_AVX2 __attribute__((target("avx2")))
+YOLOTAG_AVX2 inline void tap_weights(const TapSet& t, __m256i w[4]) {
+  for (int q = 0; q < 4; ++q) w[q] = _mm256_set1_epi16(static_cast<short>(t.w[q]));
+}
+// (upper * w0 + upper_right * w1 + lower * w2 + lower_right * w3) >> 8, 16 lanes.
+YOLOTAG_AVX2 inline __m256i bilinear16(const __m256i w[4], __m256i a0, __m256i a1, __m256i b0, __m256i b1) {
+  const __m256i s = _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(a0, w[0]), _mm256_mullo_epi16(a1, w[1])),
+                                     _mm256_add_epi16(_mm256_mullo_epi16(b0, w[2]), _mm256_mullo_epi16(b1, w[3])));
+  return _mm256_srli_epi16(s, 8);
+}
+// 16 tap sums -> 16 means (bytes).
+YOLOTAG_AVX2 inline __m128i mean16(__m256i acc, __m256i round, __m256i inv) {
+  const __m256i m = _mm256_mulhi_epu16(_mm256_add_epi16(acc, round), inv);
+  return _mm_packus_epi16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+}
+YOLOTAG_AVX2 inline __m256i load16(const std::uint8_t* q) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q)));
+}
+// Rows q and q + 2 rows of 8 samples each, side by side.
+YOLOTAG_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdiff_t two_rows) {
+  const __m128i lo = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
+  const __m128i hi = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + two_rows));
+  return _mm256_cvtepu8_epi16(_mm_unpacklo_epi64(lo, hi));
+}
+
+// fill_tap for taps 0 .. k_samples - 1, four at a time: the same double operations (division,
+// floor, truncation) on each lane, so the same taps; baseline x86-64 has no floor instruction
+// and this setup otherwise costs as much as the filtering of a 16x16 tile.
+YOLOTAG_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* taps) {
+  const __m256d den = _mm256_set1_pd(static_cast<double>(k_samples - 1)), half = _mm256_set1_pd(0.5);
+  const __m256d dvx = _mm256_set1_pd(vx), dvy = _mm256_set1_pd(vy);
+  const __m256d scale = _mm256_set1_pd(256.0);
+  int k = 0;
+  for (; k + 4 <= k_samples; k += 4) {
+    const __m256d kk = _mm256_set_pd(k + 3, k + 2, k + 1, k);
+    const __m256d sv = _mm256_sub_pd(_mm256_div_pd(kk, den), half);
+    const __m256d ox = _mm256_mul_pd(sv, dvx), oy = _mm256_mul_pd(sv, dvy);
+    const __m256d fox = _mm256_floor_pd(ox), foy = _mm256_floor_pd(oy);
+    alignas(16) int ix[4], iy[4], fx[4], fy[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(ix), _mm256_cvttpd_epi32(fox));
+    _mm_store_si128(reinterpret_cast<__m128i*>(iy), _mm256_cvttpd_epi32(foy));
+    // ox - ix with ix converted back to double is ox - floor(ox): the same value.
+    _mm_store_si128(reinterpret_cast<__m128i*>(fx),
+                    _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(ox, fox), scale), half)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(fy),
+                    _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(oy, foy), scale), half)));
+    for (int q = 0; q < 4; ++q) {
+      TapSet& t = taps[k + q];
+      t.offset = static_cast<std::ptrdiff_t>(iy[q]) * step + cn * ix[q];
+      t.w[0] = static_cast<std::uint16_t>((256 - fx[q]) * (256 - fy[q]) >> 8);
+      t.w[1] = static_cast<std::uint16_t>(fx[q] * (256 - fy[q]) >> 8);
+      t.w[2] = static_cast<std::uint16_t>((256 - fx[q]) * fy[q] >> 8);
+      t.w[3] = static_cast<std::uint16_t>(256 - t.w[0] - t.w[1] - t.w[2]);
+    }
+  }
+  for (; k < k_samples; ++k) fill_tap(k, k_samples, vx, vy, step, cn, &taps[k]);
+}
+
+// The single-channel tile kernel of blur_plane with 256-bit registers, for CPUs that have
+// AVX2 (checked at run time; the build targets baseline x86-64): 16-sample tiles two rows at
+// a time, 8-sample tiles four rows at a time (rows y, y + 1 in the low half, y + 2, y + 3 in
+// the high half). The same integer arithmetic as blur_plane's, so the same result to the bit.
+// `src` is the tile's first sample in the padded plane, `dst` in the output; returns the
+// first row left to blur.
+YOLOTAG_AVX2 int blur_tile_avx2(const std::uint8_t* src, std::ptrdiff_t src_step, std::uint8_t* dst,
+                                std::ptrdiff_t dst_step, int tw, int th, const TapSet* taps, int k_samples,
+                                std::uint16_t round, std::uint16_t inv) {
+  const __m256i vround = _mm256_set1_epi16(static_cast<short>(round)), vinv = _mm256_set1_epi16(static_cast<short>(inv));
+  int y0 = 0;
+  if (tw == 16) {
+    for (; y0 + 2 <= th; y0 += 2) {
+      const std::uint8_t* base = src + y0 * src_step;
+      __m256i acc0 = _mm256_setzero_si256(), acc1 = _mm256_setzero_si256();
+      for (int k = 0; k < k_samples; ++k) {
+        __m256i w[4];
+        tap_weights(taps[k], w);
+        const std::uint8_t* p = base + taps[k].offset;
+        const __m256i a0 = load16(p), a1 = load16(p + 1);
+        const __m256i b0 = load16(p + src_step), b1 = load16(p + src_step + 1);
+        const __m256i c0 = load16(p + 2 * src_step), c1 = load16(p + 2 * src_step + 1);
+        acc0 = _mm256_add_epi16(acc0, bilinear16(w, a0, a1, b0, b1));
+        acc1 = _mm256_add_epi16(acc1, bilinear16(w, b0, b1, c0, c1));
+      }
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + y0 * dst_step), mean16(acc0, vround, vinv));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + (y0 + 1) * dst_step), mean16(acc1, vround, vinv));
+    }
+  } else if (tw == 8) {
+    const std::ptrdiff_t two_rows = 2 * src_step;
+    for (; y0 + 4 <= th; y0 += 4) {
+      const std::uint8_t* base = src + y0 * src_step;
+      __m256i acc0 = _mm256_setzero_si256(), acc1 = _mm256_setzero_si256();  // rows y | y+2, y+1 | y+3
+      for (int k = 0; k < k_samples; ++k) {
+        __m256i w[4];
+        tap_weights(taps[k], w);
+        const std::uint8_t* p = base + taps[k].offset;
+        const __m256i a0 = load8x2(p, two_rows), a1 = load8x2(p + 1, two_rows);
+        const __m256i b0 = load8x2(p + src_step, two_rows), b1 = load8x2(p + src_step + 1, two_rows);
+        const __m256i c0 = load8x2(p + two_rows, two_rows), c1 = load8x2(p + two_rows + 1, two_rows);
+        acc0 = _mm256_add_epi16(acc0, bilinear16(w, a0, a1, b0, b1));
+        acc1 = _mm256_add_epi16(acc1, bilinear16(w, b0, b1, c0, c1));
+      }
+      const __m128i even = mean16(acc0, vround, vinv), odd = mean16(acc1, vround, vinv);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + y0 * dst_step), even);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + (y0 + 1) * dst_step), odd);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + (y0 + 2) * dst_step), _mm_srli_si128(even, 8));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + (y0 + 3) * dst_step), _mm_srli_si128(odd, 8));
+    }
+  }
+  return y0;
+}
+#undef YOLOTAG_AVX2
+}  // namespace
+#endif
 
 namespace {
 // exposure_motion with the start and end poses already inverted (once per frame, not per tile).
@@ -83,19 +224,15 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
         continue;
       }
       const int k_samples = std::min(static_cast<int>(std::ceil(len)) + 1, kMaxSamples);
-      // The samples along the segment: offset into the padded plane and 8-bit bilinear weights.
       TapSet taps[kMaxSamples];
-      for (int k = 0; k < k_samples; ++k) {
-        const double s = static_cast<double>(k) / (k_samples - 1) - 0.5;
-        const double ox = s * v.x(), oy = s * v.y();
-        const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
-        const int fx = static_cast<int>((ox - ix) * 256.0 + 0.5), fy = static_cast<int>((oy - iy) * 256.0 + 0.5);
-        TapSet& t = taps[k];
-        t.offset = static_cast<std::ptrdiff_t>(iy) * static_cast<std::ptrdiff_t>(padded.step[0]) + cn * ix;
-        t.w[0] = static_cast<std::uint16_t>((256 - fx) * (256 - fy) >> 8);
-        t.w[1] = static_cast<std::uint16_t>(fx * (256 - fy) >> 8);
-        t.w[2] = static_cast<std::uint16_t>((256 - fx) * fy >> 8);
-        t.w[3] = static_cast<std::uint16_t>(256 - t.w[0] - t.w[1] - t.w[2]);
+      const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(padded.step[0]);
+#if defined(YOLOTAG_SIM_AVX2)
+      if (cpu_has_avx2()) {
+        fill_taps_avx2(k_samples, v.x(), v.y(), step, cn, taps);
+      } else
+#endif
+      {
+        for (int k = 0; k < k_samples; ++k) fill_tap(k, k_samples, v.x(), v.y(), step, cn, &taps[k]);
       }
       // Each output sample: the mean over the taps of the bilinear value, in 16-bit fixed point
       // (each tap's value <= 255, at most 80 taps: the sum stays below 2^16).
@@ -103,6 +240,11 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
       const std::uint16_t round = static_cast<std::uint16_t>(k_samples / 2);
       const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);
       int y0 = 0;
+#if defined(YOLOTAG_SIM_AVX2)
+      if (cn == 1 && (tw == 16 || tw == 8) && cpu_has_avx2())
+        y0 = blur_tile_avx2(padded.ptr<std::uint8_t>(ty + kPad) + (tx + kPad), below, out->ptr<std::uint8_t>(ty) + tx,
+                            static_cast<std::ptrdiff_t>(out->step[0]), tw, th, taps, k_samples, round, inv);
+#endif
 #if defined(__SSE2__)
       // Single-channel tiles of 8 or 16 samples (every plane but the last, partial column of
       // tiles): two rows at a time, so each tap reads three source rows instead of four, and

@@ -181,6 +181,180 @@ inline void store(std::uint8_t* px, std::uint32_t c) {
   px[2] = static_cast<std::uint8_t>(c >> 16);
 }
 
+// Ray -> sheet (cell space) homography of one marker and what the footprint test needs.
+struct SheetHomography {
+  Eigen::RowVector3f Hx, Hy, Hw;
+  float neg_oz, inv_fx, inv_fy;
+  float half_box;  // half the area-sampling box per unit of footprint
+  float lo, hi;    // sheet bounds in cell space
+};
+
+// Where a pixel's ray meets the sheet: distance, cell-space centre and half extents of the
+// pixel's sampling box.
+struct SheetHit {
+  float t, cx, cy, hx, hy;
+};
+
+// The pixel's hit on the sheet, false when its ray misses the front of the sheet, another
+// surface in the depth buffer is nearer, or its sampling box lies off the sheet.
+inline bool hit_sheet(const SheetHomography& m, float r0, float r1, float r2, float depth, SheetHit* hit) {
+  const float den = m.Hw[0] * r0 + m.Hw[1] * r1 + m.Hw[2] * r2;
+  if (den >= -1e-6f) return false;  // ray misses the front of the sheet
+  const float t = m.neg_oz / den;
+  if (t > depth * 1.0005f + 1e-3f) return false;  // another marker is in front
+  const float inv = 1.f / den;
+  const float cx = (m.Hx[0] * r0 + m.Hx[1] * r1 + m.Hx[2] * r2) * inv;
+  const float cy = (m.Hy[0] * r0 + m.Hy[1] * r1 + m.Hy[2] * r2) * inv;
+  // Footprint of the pixel in cells: derivative of the homography along the image axes,
+  // d r' / d px ~ (1/fx, 0, 0) for r' = r / r.z (homographies ignore the ray's scale).
+  const float sx = r2 * inv;
+  const float dcx_dx = (m.Hx[0] - cx * m.Hw[0]) * sx * m.inv_fx, dcx_dy = (m.Hx[1] - cx * m.Hw[1]) * sx * m.inv_fy;
+  const float dcy_dx = (m.Hy[0] - cy * m.Hw[0]) * sx * m.inv_fx, dcy_dy = (m.Hy[1] - cy * m.Hw[1]) * sx * m.inv_fy;
+  const float hx = m.half_box * (std::abs(dcx_dx) + std::abs(dcx_dy));
+  const float hy = m.half_box * (std::abs(dcy_dx) + std::abs(dcy_dy));
+  if (cx + hx <= m.lo || cx - hx >= m.hi || cy + hy <= m.lo || cy - hy >= m.hi) return false;
+  *hit = {t, cx, cy, hx, hy};
+  return true;
+}
+
+// Area-samples the sheet over the pixel's box and blends it by coverage over what lies behind.
+inline void shade_marker_pixel(const SceneMarker& marker, const Eigen::Vector3f& tint, const SheetHit& hit,
+                               std::uint8_t* px, float* depth) {
+  const MarkerTexture& tex = *marker.texture;
+  const float lo = tex.sheet_lo(), hi = tex.sheet_hi();
+  const int grid = tex.grid_cells();
+  const float bx0 = hit.cx - hit.hx, bx1 = hit.cx + hit.hx, by0 = hit.cy - hit.hy, by1 = hit.cy + hit.hy;
+  float albedo, coverage;
+  const int ix0 = static_cast<int>(bx0), ix1 = static_cast<int>(bx1);
+  const int iy0 = static_cast<int>(by0), iy1 = static_cast<int>(by1);
+  if (ix0 == ix1 && iy0 == iy1 && bx0 >= lo && bx1 <= hi && by0 >= lo && by1 <= hi && ix0 >= 0 && ix0 < grid &&
+      iy0 >= 0 && iy0 < grid) {
+    albedo = tex.cell_albedo(ix0, iy0);  // the footprint lies inside one cell
+    coverage = 1.f;
+  } else {
+    albedo = tex.box_mean(bx0, bx1, by0, by1, &coverage);
+    if (coverage <= 0.f) return;
+  }
+  const float e = marker.e0 + marker.ex * hit.cx + marker.ey * hit.cy;
+  const float v = albedo * e;
+  for (int ch = 0; ch < 3; ++ch) {
+    const float value = std::min(v * tint[ch], 255.f);
+    px[ch] = static_cast<std::uint8_t>(coverage * value + (1.f - coverage) * px[ch] + 0.5f);
+  }
+  if (coverage > 0.5f) *depth = hit.t;
+}
+
+// An occluder box relative to the camera centre, and the camera's rotation.
+struct BoxSlabs {
+  Eigen::Matrix3f R;
+  Eigen::Vector3f lo, hi;
+};
+
+// Slab test of one ray (optical frame): entry distance and face, false when the ray misses the
+// box, enters it behind the camera, or something nearer is in the depth buffer.
+inline bool enter_box(const BoxSlabs& b, float x, float y, float z, float depth, float* t_enter, int* face_entered) {
+  float t0 = -1e30f, t1 = 1e30f;
+  int face = -1;
+  for (int a = 0; a < 3; ++a) {
+    const float d = b.R(a, 0) * x + b.R(a, 1) * y + b.R(a, 2) * z;
+    if (std::abs(d) < 1e-9f) {
+      if (b.lo[a] > 0.f || b.hi[a] < 0.f) return false;  // parallel to the slab and outside it
+      continue;
+    }
+    const float inv = 1.f / d;
+    float ta = b.lo[a] * inv, tb = b.hi[a] * inv;
+    int fa = 2 * a;
+    if (ta > tb) {
+      std::swap(ta, tb);
+      fa = 2 * a + 1;
+    }
+    if (ta > t0) {
+      t0 = ta;
+      face = fa;
+    }
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1 || t0 <= 0.f || t0 >= depth) return false;
+  *t_enter = t0;
+  *face_entered = face;
+  return true;
+}
+
+#if defined(__SSE2__)
+inline __m128 select_ps(__m128 mask, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b)); }
+inline __m128 abs_ps(__m128 v) { return _mm_andnot_ps(_mm_set1_ps(-0.f), v); }
+inline __m128 dot_ps(const float* c, __m128 x, __m128 y, __m128 z) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(c[0]), x), _mm_mul_ps(_mm_set1_ps(c[1]), y)),
+                    _mm_mul_ps(_mm_set1_ps(c[2]), z));
+}
+
+struct SheetHit4 {
+  alignas(16) float t[4], cx[4], cy[4], hx[4], hy[4];
+};
+
+// hit_sheet for four consecutive pixels: the same operations in the same order on each lane
+// (so the same floats); returns the mask of the lanes that hit.
+inline int hit_sheet4(const SheetHomography& m, const float* rx, const float* ry, const float* rz, const float* depth,
+                      SheetHit4* hit) {
+  const __m128 r0 = _mm_loadu_ps(rx), r1 = _mm_loadu_ps(ry), r2 = _mm_loadu_ps(rz);
+  const __m128 den = dot_ps(m.Hw.data(), r0, r1, r2);
+  __m128 ok = _mm_cmpnge_ps(den, _mm_set1_ps(-1e-6f));
+  const __m128 t = _mm_div_ps(_mm_set1_ps(m.neg_oz), den);
+  ok = _mm_and_ps(ok, _mm_cmpngt_ps(t, _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(depth), _mm_set1_ps(1.0005f)), _mm_set1_ps(1e-3f))));
+  if (!_mm_movemask_ps(ok)) return 0;
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.f), den);
+  const __m128 cx = _mm_mul_ps(dot_ps(m.Hx.data(), r0, r1, r2), inv);
+  const __m128 cy = _mm_mul_ps(dot_ps(m.Hy.data(), r0, r1, r2), inv);
+  const __m128 sx = _mm_mul_ps(r2, inv);
+  auto slope = [&](float h, __m128 c, float w, float inv_f) {
+    return _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(_mm_set1_ps(h), _mm_mul_ps(c, _mm_set1_ps(w))), sx), _mm_set1_ps(inv_f));
+  };
+  const __m128 half_box = _mm_set1_ps(m.half_box);
+  const __m128 hx = _mm_mul_ps(half_box, _mm_add_ps(abs_ps(slope(m.Hx[0], cx, m.Hw[0], m.inv_fx)),
+                                                    abs_ps(slope(m.Hx[1], cx, m.Hw[1], m.inv_fy))));
+  const __m128 hy = _mm_mul_ps(half_box, _mm_add_ps(abs_ps(slope(m.Hy[0], cy, m.Hw[0], m.inv_fx)),
+                                                    abs_ps(slope(m.Hy[1], cy, m.Hw[1], m.inv_fy))));
+  const __m128 lo = _mm_set1_ps(m.lo), hi = _mm_set1_ps(m.hi);
+  ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpnle_ps(_mm_add_ps(cx, hx), lo), _mm_cmpnge_ps(_mm_sub_ps(cx, hx), hi)));
+  ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpnle_ps(_mm_add_ps(cy, hy), lo), _mm_cmpnge_ps(_mm_sub_ps(cy, hy), hi)));
+  _mm_store_ps(hit->t, t);
+  _mm_store_ps(hit->cx, cx);
+  _mm_store_ps(hit->cy, cy);
+  _mm_store_ps(hit->hx, hx);
+  _mm_store_ps(hit->hy, hy);
+  return _mm_movemask_ps(ok);
+}
+
+// enter_box for four consecutive pixels, lane by lane the same operations; returns the mask
+// of the lanes that enter the box in front of what the depth buffer holds.
+inline int enter_box4(const BoxSlabs& b, const float* rx, const float* ry, const float* rz, const float* depth,
+                      float t_enter[4], int face_entered[4]) {
+  const __m128 x = _mm_loadu_ps(rx), y = _mm_loadu_ps(ry), z = _mm_loadu_ps(rz);
+  __m128 t0 = _mm_set1_ps(-1e30f), t1 = _mm_set1_ps(1e30f), miss = _mm_setzero_ps();
+  __m128i face = _mm_set1_epi32(-1);
+  for (int a = 0; a < 3; ++a) {
+    const float row[3] = {b.R(a, 0), b.R(a, 1), b.R(a, 2)};
+    const __m128 d = dot_ps(row, x, y, z);
+    const __m128 parallel = _mm_cmplt_ps(abs_ps(d), _mm_set1_ps(1e-9f));
+    if (b.lo[a] > 0.f || b.hi[a] < 0.f) miss = _mm_or_ps(miss, parallel);
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.f), d);
+    const __m128 ta = _mm_mul_ps(_mm_set1_ps(b.lo[a]), inv), tb = _mm_mul_ps(_mm_set1_ps(b.hi[a]), inv);
+    const __m128 swap = _mm_cmpgt_ps(ta, tb);
+    const __m128 near = select_ps(swap, tb, ta), far = select_ps(swap, ta, tb);
+    const __m128i fa = _mm_sub_epi32(_mm_set1_epi32(2 * a), _mm_castps_si128(swap));  // swap lanes are -1
+    const __m128 enter = _mm_andnot_ps(parallel, _mm_cmpgt_ps(near, t0));
+    t0 = select_ps(enter, near, t0);
+    face = _mm_castps_si128(select_ps(enter, _mm_castsi128_ps(fa), _mm_castsi128_ps(face)));
+    t1 = select_ps(_mm_andnot_ps(parallel, _mm_cmplt_ps(far, t1)), far, t1);
+  }
+  __m128 reject = _mm_or_ps(miss, _mm_cmpgt_ps(t0, t1));
+  reject = _mm_or_ps(reject, _mm_or_ps(_mm_cmple_ps(t0, _mm_setzero_ps()), _mm_cmpge_ps(t0, _mm_loadu_ps(depth))));
+  _mm_storeu_ps(t_enter, t0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(face_entered), face);
+  return _mm_movemask_ps(reject) ^ 0xf;
+}
+#endif
+
 }  // namespace
 
 void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr) const {
@@ -355,13 +529,16 @@ void Renderer::render_marker(const SceneMarker& marker, const Eigen::Isometry3d&
   const Eigen::RowVector3d hv = o.y() * R.row(2) - o.z() * R.row(1);
   const double ic = tex.cell_scale();
   const double origin_cells = tex.to_cell_x(0.f);  // centre of the marker in cell space
-  const Eigen::RowVector3f Hx = (ic * hu + origin_cells * hw).cast<float>();
-  const Eigen::RowVector3f Hy = (origin_cells * hw - ic * hv).cast<float>();
-  const Eigen::RowVector3f Hw = hw.cast<float>();
-  const float neg_oz = static_cast<float>(-o.z());
-  const float inv_fx = static_cast<float>(1.0 / lens_.fx()), inv_fy = static_cast<float>(1.0 / lens_.fy());
-  const float lo = tex.sheet_lo(), hi = tex.sheet_hi();
-  const int grid = tex.grid_cells();
+  SheetHomography m;
+  m.Hx = (ic * hu + origin_cells * hw).cast<float>();
+  m.Hy = (origin_cells * hw - ic * hv).cast<float>();
+  m.Hw = hw.cast<float>();
+  m.neg_oz = static_cast<float>(-o.z());
+  m.inv_fx = static_cast<float>(1.0 / lens_.fx());
+  m.inv_fy = static_cast<float>(1.0 / lens_.fy());
+  m.half_box = 0.5f * footprint_scale_;
+  m.lo = tex.sheet_lo();
+  m.hi = tex.sheet_hi();
   const Eigen::Vector3f tint = scene_->lighting().tint_bgr * 255.f;
 
   const int w = lens_.width();
@@ -370,44 +547,27 @@ void Renderer::render_marker(const SceneMarker& marker, const Eigen::Isometry3d&
   const float* rz = rays_.z();
   for (int row = y0; row < y1; ++row) {
     std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
-    for (int col = x0; col < x1; ++col) {
-      const std::size_t i = static_cast<std::size_t>(row) * w + col;
-      const float r0 = rx[i], r1 = ry[i], r2 = rz[i];
-      const float den = Hw[0] * r0 + Hw[1] * r1 + Hw[2] * r2;
-      if (den >= -1e-6f) continue;  // ray misses the front of the sheet
-      const float t = neg_oz / den;
-      if (t > depth[i] * 1.0005f + 1e-3f) continue;  // another marker is in front
-      const float inv = 1.f / den;
-      const float cx = (Hx[0] * r0 + Hx[1] * r1 + Hx[2] * r2) * inv;
-      const float cy = (Hy[0] * r0 + Hy[1] * r1 + Hy[2] * r2) * inv;
-      // Footprint of the pixel in cells: derivative of the homography along the image axes,
-      // d r' / d px ~ (1/fx, 0, 0) for r' = r / r.z (homographies ignore the ray's scale).
-      const float sx = r2 * inv;
-      const float dcx_dx = (Hx[0] - cx * Hw[0]) * sx * inv_fx, dcx_dy = (Hx[1] - cx * Hw[1]) * sx * inv_fy;
-      const float dcy_dx = (Hy[0] - cy * Hw[0]) * sx * inv_fx, dcy_dy = (Hy[1] - cy * Hw[1]) * sx * inv_fy;
-      const float hx = 0.5f * footprint_scale_ * (std::abs(dcx_dx) + std::abs(dcx_dy));
-      const float hy = 0.5f * footprint_scale_ * (std::abs(dcy_dx) + std::abs(dcy_dy));
-      const float bx0 = cx - hx, bx1 = cx + hx, by0 = cy - hy, by1 = cy + hy;
-      if (bx1 <= lo || bx0 >= hi || by1 <= lo || by0 >= hi) continue;
-      float albedo, coverage;
-      const int ix0 = static_cast<int>(bx0), ix1 = static_cast<int>(bx1);
-      const int iy0 = static_cast<int>(by0), iy1 = static_cast<int>(by1);
-      if (ix0 == ix1 && iy0 == iy1 && bx0 >= lo && bx1 <= hi && by0 >= lo && by1 <= hi && ix0 >= 0 &&
-          ix0 < grid && iy0 >= 0 && iy0 < grid) {
-        albedo = tex.cell_albedo(ix0, iy0);  // the footprint lies inside one cell
-        coverage = 1.f;
-      } else {
-        albedo = tex.box_mean(bx0, bx1, by0, by1, &coverage);
-        if (coverage <= 0.f) continue;
+    const std::size_t row_start = static_cast<std::size_t>(row) * w;
+    int col = x0;
+#if defined(__SSE2__)
+    // Four pixels at a time up to the footprint test, with the scalar path's operations in its
+    // order (so the same floats); most pixels of the bounding box miss the sheet there.
+    for (; col + 4 <= x1; col += 4) {
+      const std::size_t i = row_start + col;
+      SheetHit4 hits;
+      int mask = hit_sheet4(m, rx + i, ry + i, rz + i, depth + i, &hits);
+      while (mask) {
+        const int lane = __builtin_ctz(static_cast<unsigned>(mask));
+        mask &= mask - 1;
+        const SheetHit hit{hits.t[lane], hits.cx[lane], hits.cy[lane], hits.hx[lane], hits.hy[lane]};
+        shade_marker_pixel(marker, tint, hit, out + 3 * (col + lane), depth + i + lane);
       }
-      const float e = marker.e0 + marker.ex * cx + marker.ey * cy;
-      const float v = albedo * e;
-      std::uint8_t* px = out + 3 * col;
-      for (int ch = 0; ch < 3; ++ch) {
-        const float value = std::min(v * tint[ch], 255.f);
-        px[ch] = static_cast<std::uint8_t>(coverage * value + (1.f - coverage) * px[ch] + 0.5f);
-      }
-      if (coverage > 0.5f) depth[i] = t;
+    }
+#endif
+    for (; col < x1; ++col) {
+      const std::size_t i = row_start + col;
+      SheetHit hit;
+      if (hit_sheet(m, rx[i], ry[i], rz[i], depth[i], &hit)) shade_marker_pixel(marker, tint, hit, out + 3 * col, depth + i);
     }
   }
 }
@@ -420,41 +580,41 @@ void Renderer::render_occluder(const Occluder& occ, const Eigen::Isometry3d& wor
   int x0, y0, x1, y1;
   if (!image_bounds(corners, world_from_camera, &x0, &y0, &x1, &y1)) return;
   // Slab test in float, the box relative to the camera centre (Occluder::intersect's logic).
-  const Eigen::Matrix3f R = world_from_camera.linear().cast<float>();
-  const Eigen::Vector3f lo = (occ.lo - world_from_camera.translation()).cast<float>();
-  const Eigen::Vector3f hi = (occ.hi - world_from_camera.translation()).cast<float>();
+  BoxSlabs box;
+  box.R = world_from_camera.linear().cast<float>();
+  box.lo = (occ.lo - world_from_camera.translation()).cast<float>();
+  box.hi = (occ.hi - world_from_camera.translation()).cast<float>();
+  std::uint8_t colour[6][3];
+  for (int f = 0; f < 6; ++f)
+    for (int ch = 0; ch < 3; ++ch) colour[f][ch] = static_cast<std::uint8_t>(std::min(occ.face_bgr[f][ch], 255.f));
   const int w = lens_.width();
   const float* rx = rays_.x();
   const float* ry = rays_.y();
   const float* rz = rays_.z();
   for (int row = y0; row < y1; ++row) {
     std::uint8_t* out = bgr->ptr<std::uint8_t>(row);
-    for (int col = x0; col < x1; ++col) {
-      const std::size_t i = static_cast<std::size_t>(row) * w + col;
-      float t0 = -1e30f, t1 = 1e30f;
-      int face = -1;
-      bool miss = false;
-      for (int a = 0; a < 3; ++a) {
-        const float d = R(a, 0) * rx[i] + R(a, 1) * ry[i] + R(a, 2) * rz[i];
-        if (std::abs(d) < 1e-9f) {
-          if (lo[a] > 0.f || hi[a] < 0.f) miss = true;
-          continue;
-        }
-        const float inv = 1.f / d;
-        float ta = lo[a] * inv, tb = hi[a] * inv;
-        int fa = 2 * a;
-        if (ta > tb) {
-          std::swap(ta, tb);
-          fa = 2 * a + 1;
-        }
-        if (ta > t0) {
-          t0 = ta;
-          face = fa;
-        }
-        t1 = std::min(t1, tb);
+    const std::size_t row_start = static_cast<std::size_t>(row) * w;
+    int col = x0;
+#if defined(__SSE2__)
+    for (; col + 4 <= x1; col += 4) {
+      const std::size_t i = row_start + col;
+      float t0[4];
+      int face[4];
+      int mask = enter_box4(box, rx + i, ry + i, rz + i, depth + i, t0, face);
+      while (mask) {
+        const int lane = __builtin_ctz(static_cast<unsigned>(mask));
+        mask &= mask - 1;
+        std::memcpy(out + 3 * (col + lane), colour[face[lane]], 3);
+        depth[i + lane] = t0[lane];
       }
-      if (miss || t0 > t1 || t0 <= 0.f || t0 >= depth[i]) continue;
-      for (int ch = 0; ch < 3; ++ch) out[3 * col + ch] = static_cast<std::uint8_t>(std::min(occ.face_bgr[face][ch], 255.f));
+    }
+#endif
+    for (; col < x1; ++col) {
+      const std::size_t i = row_start + col;
+      float t0;
+      int face;
+      if (!enter_box(box, rx[i], ry[i], rz[i], depth[i], &t0, &face)) continue;
+      std::memcpy(out + 3 * col, colour[face], 3);
       depth[i] = t0;
     }
   }

@@ -15,20 +15,32 @@
 namespace yolotag::sim {
 namespace {
 
-// Bilinear fetch of a BGRA8 texel grid, two channels per 32-bit lane pair at once
-// (blue/red in one word, green/alpha in the other; 8-bit weights keep every lane < 2^16).
+// a * (256 - w) + b * w in 8-bit fixed point on the two 16-bit lanes of a word.
 inline std::uint32_t lerp_lanes(std::uint32_t a, std::uint32_t b, std::uint32_t w) {
   return ((a * (256u - w) + b * w) >> 8) & 0x00ff00ffu;
 }
 
-inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float tv) {
+// Texel coordinates (texel centres at .5) -> the top-left texel of the 2x2 neighbourhood and
+// 8-bit weights of its right and lower neighbours.
+struct TexelTap {
+  int iu, iv;
+  std::uint32_t wu, wv;
+};
+
+inline TexelTap texel_tap(const TextureLevel& level, float tu, float tv) {
   const int w = level.width, h = level.height;
   float fu = std::clamp(tu - 0.5f, 0.f, static_cast<float>(w) - 1.001f);
   float fv = std::clamp(tv - 0.5f, 0.f, static_cast<float>(h) - 1.001f);
   const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
-  const std::uint32_t wu = static_cast<std::uint32_t>((fu - iu) * 256.f);
-  const std::uint32_t wv = static_cast<std::uint32_t>((fv - iv) * 256.f);
-  const std::uint32_t* p = level.texels.data() + static_cast<std::size_t>(iv) * w + iu;
+  return {iu, iv, static_cast<std::uint32_t>((fu - iu) * 256.f), static_cast<std::uint32_t>((fv - iv) * 256.f)};
+}
+
+// Bilinear fetch of a BGRA8 texel grid, two channels per 32-bit lane pair at once
+// (blue/red in one word, green/alpha in the other; 8-bit weights keep every lane < 2^16).
+inline std::uint32_t fetch_bilinear(const TextureLevel& level, const TexelTap& tap) {
+  const int w = level.width;
+  const std::uint32_t wu = tap.wu, wv = tap.wv;
+  const std::uint32_t* p = level.texels.data() + static_cast<std::size_t>(tap.iv) * w + tap.iu;
 #if defined(__SSE2__)
   // Each row's two texels interleaved per channel as 16-bit lanes (a0 b0 a1 b1 ...), so one
   // madd gives a*(256-wu) + b*wu for all four channels; the same again down the column.
@@ -51,6 +63,35 @@ inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float 
   return rb | (ga << 8);
 #endif
 }
+
+inline std::uint32_t sample_bilinear(const TextureLevel& level, float tu, float tv) {
+  return fetch_bilinear(level, texel_tap(level, tu, tv));
+}
+
+#if defined(__SSE2__)
+// texel_tap of the four points (u + du * x, v + dv * x), x = x0 .. x0 + 3: the same float
+// operations lane by lane, so the same taps.
+inline void texel_taps4(const TextureLevel& level, float u, float du, float v, float dv, int x0, TexelTap taps[4]) {
+  const __m128 x = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(x0), _mm_set_epi32(3, 2, 1, 0)));
+  const __m128 half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps(), scale = _mm_set1_ps(256.f);
+  auto axis = [&](float a, float da, int size, __m128i* i, __m128i* wt) {
+    const __m128 t = _mm_add_ps(_mm_set1_ps(a), _mm_mul_ps(_mm_set1_ps(da), x));
+    const __m128 f = _mm_min_ps(_mm_max_ps(_mm_sub_ps(t, half), zero), _mm_set1_ps(static_cast<float>(size) - 1.001f));
+    *i = _mm_cvttps_epi32(f);
+    *wt = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(f, _mm_cvtepi32_ps(*i)), scale));
+  };
+  __m128i iu, wu, iv, wv;
+  axis(u, du, level.width, &iu, &wu);
+  axis(v, dv, level.height, &iv, &wv);
+  alignas(16) int a[4][4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(a[0]), iu);
+  _mm_store_si128(reinterpret_cast<__m128i*>(a[1]), iv);
+  _mm_store_si128(reinterpret_cast<__m128i*>(a[2]), wu);
+  _mm_store_si128(reinterpret_cast<__m128i*>(a[3]), wv);
+  for (int k = 0; k < 4; ++k)
+    taps[k] = {a[0][k], a[1][k], static_cast<std::uint32_t>(a[2][k]), static_cast<std::uint32_t>(a[3][k])};
+}
+#endif
 
 // floor(log2(x)) for x >= 1 from the float's exponent bits.
 inline int floor_log2(float x) {
@@ -432,7 +473,18 @@ void Renderer::render_room(const Eigen::Isometry3d& world_from_camera, cv::Mat* 
           // 4-byte stores: the spare byte lands on the next pixel, written after this one
           // (except at the row's end, hence the last pixel's 3-byte store).
           const int n = x1 - x0 - (x1 == w ? 1 : 0);
-          for (int x = 0; x < n; ++x) {
+          int x = 0;
+#if defined(__SSE2__)
+          for (; x + 4 <= n; x += 4) {
+            TexelTap taps[4];
+            texel_taps4(tex, ul, du, vl, dv, x, taps);
+            for (int k = 0; k < 4; ++k) {
+              const std::uint32_t c = fetch_bilinear(tex, taps[k]);
+              std::memcpy(out + 3 * (x + k), &c, 4);
+            }
+          }
+#endif
+          for (; x < n; ++x) {
             const std::uint32_t c = sample_bilinear(tex, ul + du * x, vl + dv * x);
             std::memcpy(out + 3 * x, &c, 4);
           }

@@ -14,6 +14,7 @@ add_library(yolotag_sim_core STATIC
   src/scene.cpp
   src/lens.cpp
   src/renderer.cpp
+  src/upsample.cpp
   src/motion_blur.cpp
   src/planar_image.cpp
   src/sensor.cpp
@@ -37,6 +38,7 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_min_snap SOURCES tests/test_min_snap.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_paths SOURCES tests/test_paths.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_camera_planes SOURCES tests/test_camera_planes.cpp LIBRARIES yolotag_sim_core)
+  yolotag_add_plugin_test(test_sim_fast_kernels SOURCES tests/test_fast_kernels.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_render_accuracy SOURCES tests/test_render_accuracy.cpp
                           LIBRARIES yolotag_sim_core apriltag::apriltag)
   add_dependencies(test_sim_render_accuracy yolotag_source_sim)

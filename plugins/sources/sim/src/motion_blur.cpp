@@ -216,9 +216,15 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
     for (int tx = 0, ti = 0; tx < w; tx += ts, ++ti) {
       const int tw = std::min(ts, w - tx);
       const int n = cn * tw;
-      const Eigen::Vector2d v = field.at(std::min(ti, field.cols - 1), std::min(tj, field.rows - 1)).cast<double>() /
-                                static_cast<double>(subsampling);
-      const double len = v.norm();
+      Eigen::Vector2d v = field.at(std::min(ti, field.cols - 1), std::min(tj, field.rows - 1)).cast<double>() /
+                          static_cast<double>(subsampling);
+      double len = v.norm();
+      // Reads must stay inside the padding: longer motions than exposure_motion_field gives
+      // (2 kMaxHalf, with slack for its float rounding) are shortened to that.
+      if (len > 2 * kMaxHalf + 0.5) {
+        v *= 2 * kMaxHalf / len;
+        len = 2 * kMaxHalf;
+      }
       if (len < 0.3) {
         for (int y = 0; y < th; ++y) std::copy_n(sharp.ptr<std::uint8_t>(ty + y) + cn * tx, n, out->ptr<std::uint8_t>(ty + y) + cn * tx);
         continue;

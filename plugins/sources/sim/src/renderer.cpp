@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "upsample.hpp"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -166,7 +168,11 @@ void Renderer::render(const Eigen::Isometry3d& world_from_camera, cv::Mat* bgr, 
   } else {
     cv::Mat room(room_.height, room_.width, CV_8UC3);
     render_room(world_from_camera, &room);
-    cv::resize(room, *bgr, bgr->size(), 0, 0, cv::INTER_LINEAR);
+    if (2 * room.cols == bgr->cols && 2 * room.rows == bgr->rows) {
+      upsample_2x_bgr(room, bgr);  // cv::resize's result, faster
+    } else {
+      cv::resize(room, *bgr, bgr->size(), 0, 0, cv::INTER_LINEAR);
+    }
   }
   for (const SceneMarker& m : scene_->markers()) render_marker(m, world_from_camera, bgr, depth->data());
   for (const Occluder& o : scene_->occluders()) render_occluder(o, world_from_camera, bgr, depth->data());

@@ -16,6 +16,7 @@ add_library(yolotag_sim_core STATIC
   src/renderer.cpp
   src/upsample.cpp
   src/motion_blur.cpp
+  src/bt601.cpp
   src/planar_image.cpp
   src/sensor.cpp
   src/jpeg_round_trip.cpp

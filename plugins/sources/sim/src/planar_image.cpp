@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "bt601.hpp"
+
 namespace yolotag::sim {
 namespace {
 int round_up(int v, int m) { return (v + m - 1) / m * m; }
@@ -36,9 +38,12 @@ PlanarImage PlanarImage::yuv420_from_bgr(const cv::Mat& bgr) {
   PlanarImage p;
   p.limited_range_ = true;
   p.allocate(bgr.cols, bgr.rows, true);
-  cv::Mat even = bgr;
-  if (bgr.cols % 2 || bgr.rows % 2)
-    cv::copyMakeBorder(bgr, even, 0, bgr.rows % 2, 0, bgr.cols % 2, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+  if (bgr.cols % 2 == 0 && bgr.rows % 2 == 0) {
+    bgr_to_yuv420(bgr, p.luma_, p.chroma_[0], p.chroma_[1]);  // straight into the planes
+    return p;
+  }
+  cv::Mat even;
+  cv::copyMakeBorder(bgr, even, 0, bgr.rows % 2, 0, bgr.cols % 2, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
   cv::Mat i420;  // (h * 3/2) x w: Y, then U (h/2 x w/2, packed), then V
   cv::cvtColor(even, i420, cv::COLOR_BGR2YUV_I420);
   const int w = even.cols, h = even.rows, cw = w / 2, ch = h / 2;
@@ -65,19 +70,20 @@ cv::Mat PlanarImage::to_bgr() const {
     return bgr;
   }
   const int cw = chroma_[0].cols, ch = chroma_[0].rows, w = 2 * cw, h = 2 * ch;
+  if (w == luma_.cols && h == luma_.rows) {
+    cv::Mat bgr(h, w, CV_8UC3);
+    yuv420_to_bgr(luma_, chroma_[0], chroma_[1], bgr);
+    return bgr;
+  }
+  // Odd sizes: through an I420 buffer with the last luma row/column repeated.
   cv::Mat i420(h * 3 / 2, w, CV_8UC1);
   cv::Mat y = i420.rowRange(0, h);
-  if (w == luma_.cols && h == luma_.rows) {
-    luma_.copyTo(y);
-  } else {
-    cv::copyMakeBorder(luma_, y, 0, h - luma_.rows, 0, w - luma_.cols, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-  }
+  cv::copyMakeBorder(luma_, y, 0, h - luma_.rows, 0, w - luma_.cols, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
   chroma_[0].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)));
   chroma_[1].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch));
   cv::Mat bgr;
   cv::cvtColor(i420, bgr, cv::COLOR_YUV2BGR_I420);
-  if (w != luma_.cols || h != luma_.rows) return bgr(cv::Rect(0, 0, luma_.cols, luma_.rows)).clone();
-  return bgr;
+  return bgr(cv::Rect(0, 0, luma_.cols, luma_.rows)).clone();
 }
 
 }  // namespace yolotag::sim

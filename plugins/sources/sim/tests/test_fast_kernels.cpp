@@ -1,5 +1,6 @@
 // The sim's vectorised kernels give the results of their plain definitions, to the byte:
-// the 2x upsampling equals cv::resize (INTER_LINEAR), and motion blur equals the mean of
+// the 2x upsampling equals cv::resize (INTER_LINEAR), the BT.601 conversions equal
+// cv::cvtColor's I420 ones for every colour, and motion blur equals the mean of
 // 8-bit bilinear taps along each tile's motion, whichever code path (AVX2, SSE2, scalar) the
 // plane's tile widths and this CPU select.
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bt601.hpp"
 #include "motion_blur.hpp"
 #include "upsample.hpp"
 
@@ -108,4 +110,76 @@ TEST(FastKernels, MotionBlurEqualsTheMeanOfBilinearTapsOnEveryPath) {
     cv::compare(got, expected, diff, cv::CMP_NE);
     EXPECT_EQ(cv::countNonZero(diff), 0) << "subsampling " << subsampling;
   }
+}
+
+namespace {
+// cv::cvtColor's I420 planes of an even-sized BGR image.
+void opencv_i420(const cv::Mat& bgr, cv::Mat* y, cv::Mat* u, cv::Mat* v) {
+  cv::Mat i420;
+  cv::cvtColor(bgr, i420, cv::COLOR_BGR2YUV_I420);
+  const int w = bgr.cols, h = bgr.rows;
+  *y = i420.rowRange(0, h).clone();
+  *u = cv::Mat(h / 2, w / 2, CV_8UC1, i420.ptr(h)).clone();
+  *v = cv::Mat(h / 2, w / 2, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(w / 2) * (h / 2)).clone();
+}
+}  // namespace
+
+TEST(FastKernels, Bt601ToYuvEqualsOpenCvForEveryColour) {
+  // Every BGR colour as the top-left pixel of a 2x2 block (whose chroma it gives), the
+  // block's other pixels other colours: 8192 x 8192 pixels.
+  const int w = 8192, h = 8192;
+  cv::Mat bgr(h, w, CV_8UC3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t block = static_cast<std::uint32_t>(y / 2) * (w / 2) + x / 2;
+      const std::uint32_t c = (x % 2 == 0 && y % 2 == 0 ? block : block * 7 + 3 * (y % 2) + (x % 2)) & 0xffffffu;
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(c & 255, (c >> 8) & 255, c >> 16);
+    }
+  cv::Mat ey, eu, ev;
+  opencv_i420(bgr, &ey, &eu, &ev);
+  cv::Mat y(h, w, CV_8UC1), u(h / 2, w / 2, CV_8UC1), v(h / 2, w / 2, CV_8UC1);
+  ys::bgr_to_yuv420(bgr, y, u, v);
+  EXPECT_EQ(cv::norm(ey, y, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(eu, u, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(ev, v, cv::NORM_INF), 0.0);
+}
+
+TEST(FastKernels, Bt601ToBgrEqualsOpenCvForEveryYuv) {
+  // Every (Cb, Cr) pair 64 times, its blocks' four pixels taking all 256 luma values.
+  const int w = 4096, h = 4096;
+  cv::Mat i420(h * 3 / 2, w, CV_8UC1);
+  cv::Mat y = i420.rowRange(0, h);
+  cv::Mat u(h / 2, w / 2, CV_8UC1, i420.ptr(h)), v(h / 2, w / 2, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(w / 2) * (h / 2));
+  for (int j = 0; j < h / 2; ++j)
+    for (int i = 0; i < w / 2; ++i) {
+      const int c = j * (w / 2) + i, uv = c % 65536, block = (c / 65536) % 64;
+      u.at<std::uint8_t>(j, i) = static_cast<std::uint8_t>(uv & 255);
+      v.at<std::uint8_t>(j, i) = static_cast<std::uint8_t>(uv >> 8);
+      for (int k = 0; k < 4; ++k) y.at<std::uint8_t>(2 * j + k / 2, 2 * i + k % 2) = static_cast<std::uint8_t>(4 * block + k);
+    }
+  cv::Mat expected, got(h, w, CV_8UC3);
+  cv::cvtColor(i420, expected, cv::COLOR_YUV2BGR_I420);
+  ys::yuv420_to_bgr(y, u, v, got);
+  EXPECT_EQ(cv::norm(expected, got, cv::NORM_INF), 0.0);
+}
+
+TEST(FastKernels, Bt601ConversionsEqualOpenCvAtEveryWidth) {
+  // Widths that leave vector tails of every length, and views into larger images.
+  for (int w = 2; w <= 50; w += 2) {
+    const cv::Mat big = random_image(w + 6, 10, CV_8UC3, w);
+    const cv::Mat bgr = big(cv::Rect(3, 2, w, 6));
+    cv::Mat ey, eu, ev;
+    opencv_i420(bgr, &ey, &eu, &ev);
+    cv::Mat y(6, w, CV_8UC1), u(3, w / 2, CV_8UC1), v(3, w / 2, CV_8UC1);
+    ys::bgr_to_yuv420(bgr, y, u, v);
+    EXPECT_EQ(cv::norm(ey, y, cv::NORM_INF) + cv::norm(eu, u, cv::NORM_INF) + cv::norm(ev, v, cv::NORM_INF), 0.0) << w;
+    cv::Mat i420;
+    cv::cvtColor(bgr, i420, cv::COLOR_BGR2YUV_I420);
+    cv::Mat expected, got(6, w, CV_8UC3);
+    cv::cvtColor(i420, expected, cv::COLOR_YUV2BGR_I420);
+    ys::yuv420_to_bgr(y, u, v, got);
+    EXPECT_EQ(cv::norm(expected, got, cv::NORM_INF), 0.0) << w;
+  }
+  cv::Mat odd(5, 8, CV_8UC3), y(5, 8, CV_8UC1), u(2, 4, CV_8UC1), v(2, 4, CV_8UC1);
+  EXPECT_THROW(ys::bgr_to_yuv420(odd, y, u, v), std::invalid_argument);
 }

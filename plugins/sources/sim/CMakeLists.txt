@@ -40,6 +40,9 @@ if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_sim_paths SOURCES tests/test_paths.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_camera_planes SOURCES tests/test_camera_planes.cpp LIBRARIES yolotag_sim_core)
   yolotag_add_plugin_test(test_sim_fast_kernels SOURCES tests/test_fast_kernels.cpp LIBRARIES yolotag_sim_core)
+  # The same checks on the baseline (SSE2 and scalar) paths that CPUs without AVX2 take.
+  add_test(NAME test_sim_fast_kernels_baseline COMMAND test_sim_fast_kernels)
+  set_tests_properties(test_sim_fast_kernels_baseline PROPERTIES ENVIRONMENT YOLOTAG_SIM_NO_AVX2=1 TIMEOUT 600)
   yolotag_add_plugin_test(test_sim_render_accuracy SOURCES tests/test_render_accuracy.cpp
                           LIBRARIES yolotag_sim_core apriltag::apriltag)
   add_dependencies(test_sim_render_accuracy yolotag_source_sim)

@@ -5,10 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define YOLOTAG_BT601_AVX2 1
-#endif
+#include "cpu_features.hpp"
 
 namespace yolotag::sim {
 namespace {
@@ -58,12 +55,7 @@ void to_bgr_scalar(const std::uint8_t* y0, const std::uint8_t* y1, const std::ui
   }
 }
 
-#if defined(YOLOTAG_BT601_AVX2)
-#define YOLOTAG_AVX2 __attribute__((target("avx2")))
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
 
 // Byte shuffles between 16 BGR pixels (48 bytes, three 16-byte chunks) and their three
 // 16-byte channel vectors: byte 3k + c of the pixels is byte k of channel c.
@@ -87,9 +79,9 @@ const ShuffleMasks& masks() {
   return m;
 }
 
-YOLOTAG_AVX2 inline __m128i mask_at(const std::int8_t* m) { return _mm_load_si128(reinterpret_cast<const __m128i*>(m)); }
+YOLOTAG_SIM_TARGET_AVX2 inline __m128i mask_at(const std::int8_t* m) { return _mm_load_si128(reinterpret_cast<const __m128i*>(m)); }
 
-YOLOTAG_AVX2 inline void load_bgr16(const std::uint8_t* p, __m128i channel[3]) {
+YOLOTAG_SIM_TARGET_AVX2 inline void load_bgr16(const std::uint8_t* p, __m128i channel[3]) {
   const ShuffleMasks& m = masks();
   const __m128i q[3] = {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)),
                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)),
@@ -100,7 +92,7 @@ YOLOTAG_AVX2 inline void load_bgr16(const std::uint8_t* p, __m128i channel[3]) {
                               _mm_shuffle_epi8(q[2], mask_at(m.gather[c][2])));
 }
 
-YOLOTAG_AVX2 inline void store_bgr16(const __m128i channel[3], std::uint8_t* p) {
+YOLOTAG_SIM_TARGET_AVX2 inline void store_bgr16(const __m128i channel[3], std::uint8_t* p) {
   const ShuffleMasks& m = masks();
   for (int q = 0; q < 3; ++q) {
     const __m128i chunk = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(channel[0], mask_at(m.scatter[q][0])),
@@ -111,7 +103,7 @@ YOLOTAG_AVX2 inline void store_bgr16(const __m128i channel[3], std::uint8_t* p) 
 }
 
 // (cb * b + cg * g + cr * r + bias) >> 20 on 8 lanes.
-YOLOTAG_AVX2 inline __m256i weigh(__m256i b, __m256i g, __m256i r, int cb, int cg, int cr, int bias) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m256i weigh(__m256i b, __m256i g, __m256i r, int cb, int cg, int cr, int bias) {
   const __m256i s = _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(b, _mm256_set1_epi32(cb)),
                                                       _mm256_mullo_epi32(g, _mm256_set1_epi32(cg))),
                                      _mm256_mullo_epi32(r, _mm256_set1_epi32(cr)));
@@ -119,27 +111,27 @@ YOLOTAG_AVX2 inline __m256i weigh(__m256i b, __m256i g, __m256i r, int cb, int c
 }
 
 // 16 ints (lo: 0-7, hi: 8-15) -> 16 bytes, saturated like saturate_cast<uchar>.
-YOLOTAG_AVX2 inline __m128i to_bytes16(__m256i lo, __m256i hi) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m128i to_bytes16(__m256i lo, __m256i hi) {
   const __m256i words = _mm256_permute4x64_epi64(_mm256_packs_epi32(lo, hi), 0xD8);
   return _mm_packus_epi16(_mm256_castsi256_si128(words), _mm256_extracti128_si256(words, 1));
 }
 // 8 ints -> 8 bytes (low half).
-YOLOTAG_AVX2 inline __m128i to_bytes8(__m256i v) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m128i to_bytes8(__m256i v) {
   const __m128i words = _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
   return _mm_packus_epi16(words, words);
 }
 
 // Luma of the 8 pixels starting at byte `first` of the channel vectors.
-YOLOTAG_AVX2 inline __m256i luma8(const __m128i c[3], int first) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m256i luma8(const __m128i c[3], int first) {
   const __m128i b = first ? _mm_srli_si128(c[0], 8) : c[0];
   const __m128i g = first ? _mm_srli_si128(c[1], 8) : c[1];
   const __m128i r = first ? _mm_srli_si128(c[2], 8) : c[2];
   return weigh(_mm256_cvtepu8_epi32(b), _mm256_cvtepu8_epi32(g), _mm256_cvtepu8_epi32(r), kBY, kGY, kRY,
                kHalf + (16 << kShift));
 }
-YOLOTAG_AVX2 inline __m128i luma16(const __m128i c[3]) { return to_bytes16(luma8(c, 0), luma8(c, 8)); }
+YOLOTAG_SIM_TARGET_AVX2 inline __m128i luma16(const __m128i c[3]) { return to_bytes16(luma8(c, 0), luma8(c, 8)); }
 
-YOLOTAG_AVX2 int to_yuv_avx2(const std::uint8_t* row0, const std::uint8_t* row1, std::uint8_t* y0, std::uint8_t* y1,
+YOLOTAG_SIM_TARGET_AVX2 int to_yuv_avx2(const std::uint8_t* row0, const std::uint8_t* row1, std::uint8_t* y0, std::uint8_t* y1,
                              std::uint8_t* cb, std::uint8_t* cr, int width) {
   const __m128i even = _mm_setr_epi8(0, 2, 4, 6, 8, 10, 12, 14, -128, -128, -128, -128, -128, -128, -128, -128);
   int x = 0;
@@ -159,7 +151,7 @@ YOLOTAG_AVX2 int to_yuv_avx2(const std::uint8_t* row0, const std::uint8_t* row1,
   return x;
 }
 
-YOLOTAG_AVX2 int to_bgr_avx2(const std::uint8_t* y0, const std::uint8_t* y1, const std::uint8_t* cb,
+YOLOTAG_SIM_TARGET_AVX2 int to_bgr_avx2(const std::uint8_t* y0, const std::uint8_t* y1, const std::uint8_t* cb,
                              const std::uint8_t* cr, std::uint8_t* row0, std::uint8_t* row1, int width) {
   const __m256i first = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3), second = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
   const __m256i c128 = _mm256_set1_epi32(128), half = _mm256_set1_epi32(kHalf);
@@ -191,7 +183,6 @@ YOLOTAG_AVX2 int to_bgr_avx2(const std::uint8_t* y0, const std::uint8_t* y1, con
   }
   return x;
 }
-#undef YOLOTAG_AVX2
 #endif
 
 void check_even(const cv::Mat& m, const char* what) {
@@ -208,7 +199,7 @@ void bgr_to_yuv420(const cv::Mat& bgr, cv::Mat& y, cv::Mat& cb, cv::Mat& cr) {
     const std::uint8_t* row1 = bgr.ptr<std::uint8_t>(2 * j + 1);
     std::uint8_t *y0 = y.ptr<std::uint8_t>(2 * j), *y1 = y.ptr<std::uint8_t>(2 * j + 1);
     int x = 0;
-#if defined(YOLOTAG_BT601_AVX2)
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
     if (cpu_has_avx2()) x = to_yuv_avx2(row0, row1, y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), bgr.cols);
 #endif
     to_yuv_scalar(row0, row1, y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), x, bgr.cols);
@@ -224,7 +215,7 @@ void yuv420_to_bgr(const cv::Mat& y, const cv::Mat& cb, const cv::Mat& cr, cv::M
     std::uint8_t* row0 = bgr.ptr<std::uint8_t>(2 * j);
     std::uint8_t* row1 = bgr.ptr<std::uint8_t>(2 * j + 1);
     int x = 0;
-#if defined(YOLOTAG_BT601_AVX2)
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
     if (cpu_has_avx2()) x = to_bgr_avx2(y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), row0, row1, y.cols);
 #endif
     to_bgr_scalar(y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), row0, row1, x, y.cols);

@@ -8,10 +8,8 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define YOLOTAG_SIM_AVX2 1
-#endif
+
+#include "cpu_features.hpp"
 
 namespace yolotag::sim {
 namespace {
@@ -42,33 +40,28 @@ void fill_tap(int k, int k_samples, double vx, double vy, std::ptrdiff_t step, i
 }
 }  // namespace
 
-#if defined(YOLOTAG_SIM_AVX2)
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
 namespace {
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 
-#define YOLOTAG_AVX2 __attribute__((target("avx2")))
-YOLOTAG_AVX2 inline void tap_weights(const TapSet& t, __m256i w[4]) {
+YOLOTAG_SIM_TARGET_AVX2 inline void tap_weights(const TapSet& t, __m256i w[4]) {
   for (int q = 0; q < 4; ++q) w[q] = _mm256_set1_epi16(static_cast<short>(t.w[q]));
 }
 // (upper * w0 + upper_right * w1 + lower * w2 + lower_right * w3) >> 8, 16 lanes.
-YOLOTAG_AVX2 inline __m256i bilinear16(const __m256i w[4], __m256i a0, __m256i a1, __m256i b0, __m256i b1) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m256i bilinear16(const __m256i w[4], __m256i a0, __m256i a1, __m256i b0, __m256i b1) {
   const __m256i s = _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(a0, w[0]), _mm256_mullo_epi16(a1, w[1])),
                                      _mm256_add_epi16(_mm256_mullo_epi16(b0, w[2]), _mm256_mullo_epi16(b1, w[3])));
   return _mm256_srli_epi16(s, 8);
 }
 // 16 tap sums -> 16 means (bytes).
-YOLOTAG_AVX2 inline __m128i mean16(__m256i acc, __m256i round, __m256i inv) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m128i mean16(__m256i acc, __m256i round, __m256i inv) {
   const __m256i m = _mm256_mulhi_epu16(_mm256_add_epi16(acc, round), inv);
   return _mm_packus_epi16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
 }
-YOLOTAG_AVX2 inline __m256i load16(const std::uint8_t* q) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m256i load16(const std::uint8_t* q) {
   return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q)));
 }
 // Rows q and q + 2 rows of 8 samples each, side by side.
-YOLOTAG_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdiff_t two_rows) {
+YOLOTAG_SIM_TARGET_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdiff_t two_rows) {
   const __m128i lo = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
   const __m128i hi = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + two_rows));
   return _mm256_cvtepu8_epi16(_mm_unpacklo_epi64(lo, hi));
@@ -77,7 +70,7 @@ YOLOTAG_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdiff_t two_ro
 // fill_tap for taps 0 .. k_samples - 1, four at a time: the same double operations (division,
 // floor, truncation) on each lane, so the same taps; baseline x86-64 has no floor instruction
 // and this setup otherwise costs as much as the filtering of a 16x16 tile.
-YOLOTAG_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* taps) {
+YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* taps) {
   const __m256d den = _mm256_set1_pd(static_cast<double>(k_samples - 1)), half = _mm256_set1_pd(0.5);
   const __m256d dvx = _mm256_set1_pd(vx), dvy = _mm256_set1_pd(vy);
   const __m256d scale = _mm256_set1_pd(256.0);
@@ -113,7 +106,7 @@ YOLOTAG_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdi
 // the high half). The same integer arithmetic as blur_plane's, so the same result to the bit.
 // `src` is the tile's first sample in the padded plane, `dst` in the output; returns the
 // first row left to blur.
-YOLOTAG_AVX2 int blur_tile_avx2(const std::uint8_t* src, std::ptrdiff_t src_step, std::uint8_t* dst,
+YOLOTAG_SIM_TARGET_AVX2 int blur_tile_avx2(const std::uint8_t* src, std::ptrdiff_t src_step, std::uint8_t* dst,
                                 std::ptrdiff_t dst_step, int tw, int th, const TapSet* taps, int k_samples,
                                 std::uint16_t round, std::uint16_t inv) {
   const __m256i vround = _mm256_set1_epi16(static_cast<short>(round)), vinv = _mm256_set1_epi16(static_cast<short>(inv));
@@ -159,7 +152,6 @@ YOLOTAG_AVX2 int blur_tile_avx2(const std::uint8_t* src, std::ptrdiff_t src_step
   }
   return y0;
 }
-#undef YOLOTAG_AVX2
 }  // namespace
 #endif
 
@@ -232,7 +224,7 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
       const int k_samples = std::min(static_cast<int>(std::ceil(len)) + 1, kMaxSamples);
       TapSet taps[kMaxSamples];
       const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(padded.step[0]);
-#if defined(YOLOTAG_SIM_AVX2)
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
       if (cpu_has_avx2()) {
         fill_taps_avx2(k_samples, v.x(), v.y(), step, cn, taps);
       } else
@@ -246,7 +238,7 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
       const std::uint16_t round = static_cast<std::uint16_t>(k_samples / 2);
       const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);
       int y0 = 0;
-#if defined(YOLOTAG_SIM_AVX2)
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
       if (cn == 1 && (tw == 16 || tw == 8) && cpu_has_avx2())
         y0 = blur_tile_avx2(padded.ptr<std::uint8_t>(ty + kPad) + (tx + kPad), below, out->ptr<std::uint8_t>(ty) + tx,
                             static_cast<std::ptrdiff_t>(out->step[0]), tw, th, taps, k_samples, round, inv);

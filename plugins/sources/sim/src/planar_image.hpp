@@ -25,8 +25,8 @@ class PlanarImage {
  public:
   // Full-range luma from BT.601 weights (cv::COLOR_BGR2GRAY), nothing else: a grey frame.
   static PlanarImage grey_from_bgr(const cv::Mat& bgr);
-  // Luma and 4:2:0 chroma (OpenCV's COLOR_BGR2YUV_I420: BT.601, limited range). Odd sizes
-  // are padded by repeating the last row/column.
+  // Luma and 4:2:0 chroma (OpenCV's COLOR_BGR2YUV_I420 arithmetic, bt601.hpp: BT.601, limited
+  // range). Odd sizes are padded by repeating the last row/column.
   static PlanarImage yuv420_from_bgr(const cv::Mat& bgr);
 
   // Copies share the planes (like cv::Mat); clone() copies them.

@@ -6,12 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "bt601.hpp"
+#include "cpu_features.hpp"
 #include "motion_blur.hpp"
 #include "upsample.hpp"
 
@@ -182,4 +186,18 @@ TEST(FastKernels, Bt601ConversionsEqualOpenCvAtEveryWidth) {
   }
   cv::Mat odd(5, 8, CV_8UC3), y(5, 8, CV_8UC1), u(2, 4, CV_8UC1), v(2, 4, CV_8UC1);
   EXPECT_THROW(ys::bgr_to_yuv420(odd, y, u, v), std::invalid_argument);
+}
+
+TEST(FastKernels, TheBaselineSwitchSelectsThePathsUnderTest) {
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
+  const char* off = std::getenv("YOLOTAG_SIM_NO_AVX2");
+  if (off && std::string(off) == "1") {
+    EXPECT_FALSE(ys::cpu_has_avx2());
+  } else {
+    EXPECT_EQ(ys::cpu_has_avx2(), static_cast<bool>(__builtin_cpu_supports("avx2")));
+  }
+  std::printf("vector paths under test: %s\n", ys::cpu_has_avx2() ? "AVX2" : "baseline (SSE2, scalar)");
+#else
+  GTEST_SKIP() << "no x86-64 vector paths in this build";
+#endif
 }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 #include "cpu_features.hpp"
 
 namespace yolotag::sim {
@@ -185,6 +187,14 @@ YOLOTAG_SIM_TARGET_AVX2 int to_bgr_avx2(const std::uint8_t* y0, const std::uint8
 }
 #endif
 
+bool avx2() {
+#if defined(YOLOTAG_SIM_HAVE_AVX2)
+  return cpu_has_avx2();
+#else
+  return false;
+#endif
+}
+
 void check_even(const cv::Mat& m, const char* what) {
   if (m.cols % 2 || m.rows % 2 || m.empty()) throw std::invalid_argument(std::string(what) + " needs an even, non-empty size");
 }
@@ -194,13 +204,22 @@ void bgr_to_yuv420(const cv::Mat& bgr, cv::Mat& y, cv::Mat& cb, cv::Mat& cr) {
   check_even(bgr, "bgr_to_yuv420");
   CV_Assert(bgr.type() == CV_8UC3 && y.size() == bgr.size() && cb.cols * 2 == bgr.cols && cb.rows * 2 == bgr.rows &&
             cr.size() == cb.size());
+  if (!avx2()) {  // OpenCV's own SIMD code beats the scalar loops below
+    cv::Mat i420;
+    cv::cvtColor(bgr, i420, cv::COLOR_BGR2YUV_I420);
+    const int h = bgr.rows, cw = cb.cols, ch = cb.rows;
+    i420.rowRange(0, h).copyTo(y);
+    cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)).copyTo(cb);
+    cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch).copyTo(cr);
+    return;
+  }
   for (int j = 0; j < bgr.rows / 2; ++j) {
     const std::uint8_t* row0 = bgr.ptr<std::uint8_t>(2 * j);
     const std::uint8_t* row1 = bgr.ptr<std::uint8_t>(2 * j + 1);
     std::uint8_t *y0 = y.ptr<std::uint8_t>(2 * j), *y1 = y.ptr<std::uint8_t>(2 * j + 1);
     int x = 0;
 #if defined(YOLOTAG_SIM_HAVE_AVX2)
-    if (cpu_has_avx2()) x = to_yuv_avx2(row0, row1, y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), bgr.cols);
+    x = to_yuv_avx2(row0, row1, y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), bgr.cols);
 #endif
     to_yuv_scalar(row0, row1, y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), x, bgr.cols);
   }
@@ -210,13 +229,22 @@ void yuv420_to_bgr(const cv::Mat& y, const cv::Mat& cb, const cv::Mat& cr, cv::M
   check_even(y, "yuv420_to_bgr");
   CV_Assert(bgr.type() == CV_8UC3 && y.size() == bgr.size() && cb.cols * 2 == y.cols && cb.rows * 2 == y.rows &&
             cr.size() == cb.size());
+  if (!avx2()) {
+    const int h = y.rows, cw = cb.cols, ch = cb.rows;
+    cv::Mat i420(h * 3 / 2, y.cols, CV_8UC1);
+    y.copyTo(i420.rowRange(0, h));
+    cb.copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)));
+    cr.copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch));
+    cv::cvtColor(i420, bgr, cv::COLOR_YUV2BGR_I420);
+    return;
+  }
   for (int j = 0; j < y.rows / 2; ++j) {
     const std::uint8_t *y0 = y.ptr<std::uint8_t>(2 * j), *y1 = y.ptr<std::uint8_t>(2 * j + 1);
     std::uint8_t* row0 = bgr.ptr<std::uint8_t>(2 * j);
     std::uint8_t* row1 = bgr.ptr<std::uint8_t>(2 * j + 1);
     int x = 0;
 #if defined(YOLOTAG_SIM_HAVE_AVX2)
-    if (cpu_has_avx2()) x = to_bgr_avx2(y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), row0, row1, y.cols);
+    x = to_bgr_avx2(y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), row0, row1, y.cols);
 #endif
     to_bgr_scalar(y0, y1, cb.ptr<std::uint8_t>(j), cr.ptr<std::uint8_t>(j), row0, row1, x, y.cols);
   }

@@ -2,7 +2,7 @@
 // BGR <-> YCbCr 4:2:0 (BT.601, limited range) with OpenCV's fixed-point arithmetic
 // (cv::COLOR_BGR2YUV_I420 and COLOR_YUV2BGR_I420, 20-bit coefficients), to the byte, on
 // separate planes: the camera model's planes are converted in place instead of through an
-// I420 buffer and two copies, and with AVX2 where the CPU has it (checked at run time).
+// I420 buffer and copies, with AVX2 (checked at run time; without it, through OpenCV).
 //
 // As in OpenCV, a 2x2 block's chroma is that of its top-left pixel, and converting back
 // gives all four pixels the block's chroma.

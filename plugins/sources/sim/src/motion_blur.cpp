@@ -69,13 +69,13 @@ YOLOTAG_SIM_TARGET_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdi
 
 // fill_tap for taps 0 .. k_samples - 1, four at a time: the same double operations (division,
 // floor, truncation) on each lane, so the same taps; baseline x86-64 has no floor instruction
-// and this setup otherwise costs as much as the filtering of a 16x16 tile.
+// and this setup otherwise costs as much as the filtering of a 16x16 tile. The last group is
+// filled whole: `taps` holds k_samples rounded up to a multiple of 4 (the extra ones unused).
 YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* taps) {
   const __m256d den = _mm256_set1_pd(static_cast<double>(k_samples - 1)), half = _mm256_set1_pd(0.5);
   const __m256d dvx = _mm256_set1_pd(vx), dvy = _mm256_set1_pd(vy);
   const __m256d scale = _mm256_set1_pd(256.0);
-  int k = 0;
-  for (; k + 4 <= k_samples; k += 4) {
+  for (int k = 0; k < k_samples; k += 4) {
     const __m256d kk = _mm256_set_pd(k + 3, k + 2, k + 1, k);
     const __m256d sv = _mm256_sub_pd(_mm256_div_pd(kk, den), half);
     const __m256d ox = _mm256_mul_pd(sv, dvx), oy = _mm256_mul_pd(sv, dvy);
@@ -97,7 +97,6 @@ YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy,
       t.w[3] = static_cast<std::uint16_t>(256 - t.w[0] - t.w[1] - t.w[2]);
     }
   }
-  for (; k < k_samples; ++k) fill_tap(k, k_samples, vx, vy, step, cn, &taps[k]);
 }
 
 // The single-channel tile kernel of blur_plane with 256-bit registers, for CPUs that have
@@ -222,7 +221,7 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
         continue;
       }
       const int k_samples = std::min(static_cast<int>(std::ceil(len)) + 1, kMaxSamples);
-      TapSet taps[kMaxSamples];
+      TapSet taps[kMaxSamples + 3];  // fill_taps_avx2 fills whole groups of four
       const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(padded.step[0]);
 #if defined(YOLOTAG_SIM_HAVE_AVX2)
       if (cpu_has_avx2()) {

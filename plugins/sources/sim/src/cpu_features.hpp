@@ -16,6 +16,7 @@
 namespace yolotag::sim {
 inline bool cpu_has_avx2() {
   static const bool has = [] {
+    __builtin_cpu_init();  // harmless after start-up, needed if first called from a constructor
     const char* off = std::getenv("YOLOTAG_SIM_NO_AVX2");
     return __builtin_cpu_supports("avx2") && !(off && std::strcmp(off, "1") == 0);
   }();

@@ -6,7 +6,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-
 #include "ground_truth.hpp"
 #include "motion_blur.hpp"
 #include "planar_image.hpp"

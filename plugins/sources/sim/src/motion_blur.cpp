@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/core.hpp>
 
@@ -22,21 +23,23 @@ struct TapSet {
   std::ptrdiff_t offset;  // from the output sample's position in the padded plane
   std::uint16_t w[4];     // bilinear weights (sum 256) of offset, +1 sample, +1 row, +1 both
 };
-}  // namespace
 
-namespace {
-// The samples along the segment s * v, s in [-1/2, 1/2] (k_samples of them, evenly spaced):
-// offset into the padded plane and 8-bit bilinear weights.
-void fill_tap(int k, int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* t) {
-  const double s = static_cast<double>(k) / (k_samples - 1) - 0.5;
-  const double ox = s * vx, oy = s * vy;
-  const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
-  const int fx = static_cast<int>((ox - ix) * 256.0 + 0.5), fy = static_cast<int>((oy - iy) * 256.0 + 0.5);
-  t->offset = static_cast<std::ptrdiff_t>(iy) * step + cn * ix;
+// A tap at whole offset (ix, iy) samples with 1/256 fractions (fx, fy) towards +x and +y.
+inline void set_tap(int ix, int iy, int fx, int fy, std::ptrdiff_t step, TapSet* t) {
+  t->offset = static_cast<std::ptrdiff_t>(iy) * step + ix;
   t->w[0] = static_cast<std::uint16_t>((256 - fx) * (256 - fy) >> 8);
   t->w[1] = static_cast<std::uint16_t>(fx * (256 - fy) >> 8);
   t->w[2] = static_cast<std::uint16_t>((256 - fx) * fy >> 8);
   t->w[3] = static_cast<std::uint16_t>(256 - t->w[0] - t->w[1] - t->w[2]);
+}
+
+// The samples along the segment s * v, s in [-1/2, 1/2] (k_samples of them, evenly spaced):
+// offset into the padded plane and 8-bit bilinear weights.
+void fill_tap(int k, int k_samples, double vx, double vy, std::ptrdiff_t step, TapSet* t) {
+  const double s = static_cast<double>(k) / (k_samples - 1) - 0.5;
+  const double ox = s * vx, oy = s * vy;
+  const int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
+  set_tap(ix, iy, static_cast<int>((ox - ix) * 256.0 + 0.5), static_cast<int>((oy - iy) * 256.0 + 0.5), step, t);
 }
 }  // namespace
 
@@ -71,7 +74,7 @@ YOLOTAG_SIM_TARGET_AVX2 inline __m256i load8x2(const std::uint8_t* q, std::ptrdi
 // floor, truncation) on each lane, so the same taps; baseline x86-64 has no floor instruction
 // and this setup otherwise costs as much as the filtering of a 16x16 tile. The last group is
 // filled whole: `taps` holds k_samples rounded up to a multiple of 4 (the extra ones unused).
-YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, int cn, TapSet* taps) {
+YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy, std::ptrdiff_t step, TapSet* taps) {
   const __m256d den = _mm256_set1_pd(static_cast<double>(k_samples - 1)), half = _mm256_set1_pd(0.5);
   const __m256d dvx = _mm256_set1_pd(vx), dvy = _mm256_set1_pd(vy);
   const __m256d scale = _mm256_set1_pd(256.0);
@@ -88,14 +91,7 @@ YOLOTAG_SIM_TARGET_AVX2 void fill_taps_avx2(int k_samples, double vx, double vy,
                     _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(ox, fox), scale), half)));
     _mm_store_si128(reinterpret_cast<__m128i*>(fy),
                     _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(oy, foy), scale), half)));
-    for (int q = 0; q < 4; ++q) {
-      TapSet& t = taps[k + q];
-      t.offset = static_cast<std::ptrdiff_t>(iy[q]) * step + cn * ix[q];
-      t.w[0] = static_cast<std::uint16_t>((256 - fx[q]) * (256 - fy[q]) >> 8);
-      t.w[1] = static_cast<std::uint16_t>(fx[q] * (256 - fy[q]) >> 8);
-      t.w[2] = static_cast<std::uint16_t>((256 - fx[q]) * fy[q] >> 8);
-      t.w[3] = static_cast<std::uint16_t>(256 - t.w[0] - t.w[1] - t.w[2]);
-    }
+    for (int q = 0; q < 4; ++q) set_tap(ix[q], iy[q], fx[q], fy[q], step, &taps[k + q]);
   }
 }
 
@@ -195,7 +191,7 @@ MotionField exposure_motion_field(const Renderer& renderer, const std::vector<fl
 }
 
 void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling, cv::Mat* out) {
-  const int cn = sharp.channels();
+  if (sharp.type() != CV_8UC1) throw std::invalid_argument("blur_plane needs a CV_8UC1 plane");
   const int w = sharp.cols, h = sharp.rows;
   const int ts = kTile / subsampling;  // tile size in this plane's samples
   cv::Mat padded;
@@ -206,7 +202,6 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
     const int th = std::min(ts, h - ty);
     for (int tx = 0, ti = 0; tx < w; tx += ts, ++ti) {
       const int tw = std::min(ts, w - tx);
-      const int n = cn * tw;
       Eigen::Vector2d v = field.at(std::min(ti, field.cols - 1), std::min(tj, field.rows - 1)).cast<double>() /
                           static_cast<double>(subsampling);
       double len = v.norm();
@@ -217,37 +212,36 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
         len = 2 * kMaxHalf;
       }
       if (len < 0.3) {
-        for (int y = 0; y < th; ++y) std::copy_n(sharp.ptr<std::uint8_t>(ty + y) + cn * tx, n, out->ptr<std::uint8_t>(ty + y) + cn * tx);
+        for (int y = 0; y < th; ++y) std::copy_n(sharp.ptr<std::uint8_t>(ty + y) + tx, tw, out->ptr<std::uint8_t>(ty + y) + tx);
         continue;
       }
       const int k_samples = std::min(static_cast<int>(std::ceil(len)) + 1, kMaxSamples);
       TapSet taps[kMaxSamples + 3];  // fill_taps_avx2 fills whole groups of four
-      const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(padded.step[0]);
+      const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);  // one row down
 #if defined(YOLOTAG_SIM_HAVE_AVX2)
       if (cpu_has_avx2()) {
-        fill_taps_avx2(k_samples, v.x(), v.y(), step, cn, taps);
+        fill_taps_avx2(k_samples, v.x(), v.y(), below, taps);
       } else
 #endif
       {
-        for (int k = 0; k < k_samples; ++k) fill_tap(k, k_samples, v.x(), v.y(), step, cn, &taps[k]);
+        for (int k = 0; k < k_samples; ++k) fill_tap(k, k_samples, v.x(), v.y(), below, &taps[k]);
       }
       // Each output sample: the mean over the taps of the bilinear value, in 16-bit fixed point
       // (each tap's value <= 255, at most 80 taps: the sum stays below 2^16).
       const std::uint16_t inv = static_cast<std::uint16_t>((65536u + k_samples / 2) / k_samples);
       const std::uint16_t round = static_cast<std::uint16_t>(k_samples / 2);
-      const std::ptrdiff_t below = static_cast<std::ptrdiff_t>(padded.step[0]);
       int y0 = 0;
 #if defined(YOLOTAG_SIM_HAVE_AVX2)
-      if (cn == 1 && (tw == 16 || tw == 8) && cpu_has_avx2())
+      if ((tw == 16 || tw == 8) && cpu_has_avx2())
         y0 = blur_tile_avx2(padded.ptr<std::uint8_t>(ty + kPad) + (tx + kPad), below, out->ptr<std::uint8_t>(ty) + tx,
                             static_cast<std::ptrdiff_t>(out->step[0]), tw, th, taps, k_samples, round, inv);
 #endif
 #if defined(__SSE2__)
-      // Single-channel tiles of 8 or 16 samples (every plane but the last, partial column of
+      // Tiles of 8 or 16 samples (every plane but the last, partial column of
       // tiles): two rows at a time, so each tap reads three source rows instead of four, and
       // each row with one load for the samples and one for their right neighbours. The same
       // arithmetic as the general loop below, so the same result to the bit.
-      if (cn == 1 && (tw == 16 || tw == 8)) {
+      if (tw == 16 || tw == 8) {
         const __m128i zero = _mm_setzero_si128();
         const __m128i vround = _mm_set1_epi16(static_cast<short>(round)), vinv = _mm_set1_epi16(static_cast<short>(inv));
         for (; y0 + 2 <= th; y0 += 2) {
@@ -297,23 +291,23 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
       }
 #endif
       for (int y = y0; y < th; ++y) {
-        const std::uint8_t* base = padded.ptr<std::uint8_t>(ty + y + kPad) + cn * (tx + kPad);
-        std::uint8_t* o = out->ptr<std::uint8_t>(ty + y) + cn * tx;
+        const std::uint8_t* base = padded.ptr<std::uint8_t>(ty + y + kPad) + (tx + kPad);
+        std::uint8_t* o = out->ptr<std::uint8_t>(ty + y) + tx;
         int j = 0;
 #if defined(__SSE2__)
         const __m128i zero = _mm_setzero_si128();
         auto load8 = [&](const std::uint8_t* p) {
           return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
         };
-        for (; j + 8 <= n; j += 8) {
+        for (; j + 8 <= tw; j += 8) {
           __m128i acc = _mm_setzero_si128();
           for (int k = 0; k < k_samples; ++k) {
             const TapSet& t = taps[k];
             const std::uint8_t* s0 = base + t.offset + j;
             __m128i sum = _mm_mullo_epi16(load8(s0), _mm_set1_epi16(static_cast<short>(t.w[0])));
-            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + cn), _mm_set1_epi16(static_cast<short>(t.w[1]))));
+            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + 1), _mm_set1_epi16(static_cast<short>(t.w[1]))));
             sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + below), _mm_set1_epi16(static_cast<short>(t.w[2]))));
-            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + below + cn), _mm_set1_epi16(static_cast<short>(t.w[3]))));
+            sum = _mm_add_epi16(sum, _mm_mullo_epi16(load8(s0 + below + 1), _mm_set1_epi16(static_cast<short>(t.w[3]))));
             acc = _mm_add_epi16(acc, _mm_srli_epi16(sum, 8));
           }
           acc = _mm_mulhi_epu16(_mm_add_epi16(acc, _mm_set1_epi16(static_cast<short>(round))),
@@ -321,12 +315,12 @@ void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling,
           _mm_storel_epi64(reinterpret_cast<__m128i*>(o + j), _mm_packus_epi16(acc, acc));
         }
 #endif
-        for (; j < n; ++j) {
+        for (; j < tw; ++j) {
           std::uint32_t acc = 0;
           for (int k = 0; k < k_samples; ++k) {
             const TapSet& t = taps[k];
             const std::uint8_t* s0 = base + t.offset + j;
-            acc += (t.w[0] * s0[0] + t.w[1] * s0[cn] + t.w[2] * s0[below] + t.w[3] * s0[below + cn]) >> 8;
+            acc += (t.w[0] * s0[0] + t.w[1] * s0[1] + t.w[2] * s0[below] + t.w[3] * s0[below + 1]) >> 8;
           }
           o[j] = static_cast<std::uint8_t>(std::min<std::uint32_t>(((acc + round) * inv) >> 16, 255u));
         }

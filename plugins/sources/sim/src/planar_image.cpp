@@ -42,14 +42,11 @@ PlanarImage PlanarImage::yuv420_from_bgr(const cv::Mat& bgr) {
     bgr_to_yuv420(bgr, p.luma_, p.chroma_[0], p.chroma_[1]);  // straight into the planes
     return p;
   }
+  // Odd sizes: the last row/column repeated; the even-sized luma fits the padded buffer.
   cv::Mat even;
   cv::copyMakeBorder(bgr, even, 0, bgr.rows % 2, 0, bgr.cols % 2, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-  cv::Mat i420;  // (h * 3/2) x w: Y, then U (h/2 x w/2, packed), then V
-  cv::cvtColor(even, i420, cv::COLOR_BGR2YUV_I420);
-  const int w = even.cols, h = even.rows, cw = w / 2, ch = h / 2;
-  i420.rowRange(0, bgr.rows).colRange(0, bgr.cols).copyTo(p.luma_);
-  cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)).copyTo(p.chroma_[0]);
-  cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch).copyTo(p.chroma_[1]);
+  cv::Mat luma = p.luma_buf_(cv::Rect(0, 0, even.cols, even.rows));
+  bgr_to_yuv420(even, luma, p.chroma_[0], p.chroma_[1]);
   return p;
 }
 
@@ -75,14 +72,11 @@ cv::Mat PlanarImage::to_bgr() const {
     yuv420_to_bgr(luma_, chroma_[0], chroma_[1], bgr);
     return bgr;
   }
-  // Odd sizes: through an I420 buffer with the last luma row/column repeated.
-  cv::Mat i420(h * 3 / 2, w, CV_8UC1);
-  cv::Mat y = i420.rowRange(0, h);
-  cv::copyMakeBorder(luma_, y, 0, h - luma_.rows, 0, w - luma_.cols, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-  chroma_[0].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h)));
-  chroma_[1].copyTo(cv::Mat(ch, cw, CV_8UC1, i420.ptr(h) + static_cast<std::size_t>(cw) * ch));
-  cv::Mat bgr;
-  cv::cvtColor(i420, bgr, cv::COLOR_YUV2BGR_I420);
+  // Odd sizes: the last luma row/column repeated, the result cropped.
+  cv::Mat luma;
+  cv::copyMakeBorder(luma_, luma, 0, h - luma_.rows, 0, w - luma_.cols, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+  cv::Mat bgr(h, w, CV_8UC3);
+  yuv420_to_bgr(luma, chroma_[0], chroma_[1], bgr);
   return bgr(cv::Rect(0, 0, luma_.cols, luma_.rows)).clone();
 }
 

@@ -45,8 +45,8 @@ MotionField exposure_motion_field(const Renderer& renderer, const std::vector<fl
 
 // Blurs one plane (CV_8UC1, else std::invalid_argument) whose samples are `subsampling`
 // full-resolution pixels apart (1: the image size; 2: 4:2:0 chroma) into `out`. Tiles moving
-// under 0.3 px are copied;
-// motions over 76 samples (longer than exposure_motion_field gives) are shortened to 76.
+// under 0.3 px are copied; motions over 76 samples (longer than exposure_motion_field gives)
+// are shortened to 76.
 void blur_plane(const cv::Mat& sharp, const MotionField& field, int subsampling, cv::Mat* out);
 
 // Every plane of `image`, in place.

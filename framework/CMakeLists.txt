@@ -15,6 +15,8 @@ add_library(yolotag SHARED
   src/pipeline_config.cpp
   src/pipeline_yaml.cpp
   src/run_stats.cpp
+  src/stage_loop.cpp
+  src/make_stage.cpp
   src/runner.cpp
   src/testkit.cpp
 )

@@ -54,6 +54,6 @@ DuplicatePluginError::DuplicatePluginError(std::string path, std::string other_p
       other_path_(std::move(other_path)), name_(std::move(name)) {}
 
 StageError::StageError(std::string stage, std::string message)
-    : Error(stage.empty() ? message : stage + ": " + message), stage_(std::move(stage)) {}
+    : Error(stage.empty() ? message : stage + ": " + message), stage_(std::move(stage)), message_(std::move(message)) {}
 
 }  // namespace yolotag

@@ -1,5 +1,7 @@
 #include "yolotag/pipeline_config.hpp"
 
+#include "yolotag/make_stage.hpp"
+
 #include <algorithm>
 #include <map>
 
@@ -339,13 +341,14 @@ class Validator {
       issue(root["solver"], "solver", "a solver needs a detector: add 'detector:'");
     if (root["filter"] && !root["solver"])
       issue(root["filter"], "filter", "a filter smooths poses: it needs a 'solver:'");
+    // A source that may bring its own calibration defers the camera check to make_stage(),
+    // once it is configured and knows.
+    const bool source_may_bring_camera = config.source.library && (config.source.library->needs() & kMayProvideCamera);
     for (const StageConfig* s : config.stages()) {
       if (!s->library) continue;
-      const YAML::Node n = node_at(root, s->key_path);
-      if ((s->library->needs() & kNeedsCamera) && !root["camera"])
-        issue(n, s->key_path, "plugin '" + s->plugin + "' needs the camera model: add 'camera: {calibration: FILE}'");
-      if ((s->library->needs() & kNeedsMap) && !root["map"])
-        issue(n, s->key_path, "plugin '" + s->plugin + "' needs a landmark map: add 'map: FILE'");
+      const bool camera_known = root["camera"] || (source_may_bring_camera && s != &config.source);
+      const std::string unmet = unmet_need(s->library->needs(), s->plugin, camera_known, bool(root["map"]));
+      if (!unmet.empty()) issue(node_at(root, s->key_path), s->key_path, unmet);
     }
     if (!issues_.empty()) throw ConfigError(issues_);
     return config;

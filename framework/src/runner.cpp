@@ -1,18 +1,15 @@
 #include "yolotag/runner.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <thread>
 
-#include "bounded_queue.hpp"
+#include "stage_loop.hpp"
 #include "yolotag/detector.hpp"
 #include "yolotag/filter.hpp"
+#include "yolotag/make_stage.hpp"
 #include "yolotag/sink.hpp"
 #include "yolotag/solver.hpp"
 #include "yolotag/source.hpp"
@@ -21,125 +18,19 @@ namespace yolotag {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using namespace detail;
 
 // A non-causal filter may hold many frames; beyond this many, held frames lose their image
 // (sinks still get everything else) so that a zero-phase run over a long flight fits in memory.
 constexpr std::size_t kMaxHeldImages = 64;
 
-struct Item {
-  FrameResult result;
-  Clock::time_point produced;
-};
-using ItemPtr = std::unique_ptr<Item>;
-using Queue = detail::BoundedQueue<ItemPtr>;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// Durations of one stage's calls.
-struct Timings {
-  std::vector<float> ms;
-  void add(double v) { ms.push_back(static_cast<float>(v)); }
-  StageStats stats(std::string stage, std::string plugin) const {
-    StageStats s;
-    s.stage = std::move(stage);
-    s.plugin = std::move(plugin);
-    s.items = ms.size();
-    if (ms.empty()) return s;
-    std::vector<float> sorted = ms;
-    std::sort(sorted.begin(), sorted.end());
-    auto pct = [&](double p) { return double(sorted[std::min(sorted.size() - 1, std::size_t(p * (sorted.size() - 1) + 0.5))]); };
-    s.median_ms = pct(0.5);
-    s.p95_ms = pct(0.95);
-    s.max_ms = sorted.back();
-    double sum = 0;
-    for (float v : sorted) sum += v;
-    s.mean_ms = sum / sorted.size();
-    return s;
-  }
-};
-
-// The first error of the run wins; later ones are usually its consequences.
-class ErrorSlot {
- public:
-  void set(const std::string& message) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (message_.empty()) message_ = message;
-  }
-  std::string get() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return message_;
-  }
-
- private:
-  mutable std::mutex mutex_;
-  std::string message_;
-};
-
-std::string describe_exception(const std::string& stage, const std::exception& e) {
-  if (dynamic_cast<const StageError*>(&e)) return e.what();
-  return stage + ": " + e.what();
-}
-
-struct Stages {
-  StagePtr<Source> source;
-  StagePtr<Detector> detector;
-  StagePtr<Solver> solver;
-  StagePtr<Filter> filter;
-  std::vector<StagePtr<Sink>> sinks;
-  std::vector<Stage*> configured;  // in configure order, for closing after a failure
-};
-
-StageContext make_context(const PipelineConfig& config, const StageConfig& stage) {
-  StageContext ctx;
-  ctx.stage = stage.key_path;
-  ctx.camera = config.camera;
-  ctx.map = config.map;
-  ctx.body_from_camera = config.camera_mount.body_from_camera();
-  ctx.pipeline_dir = config.file.empty() ? std::filesystem::current_path() : config.file.parent_path();
-  return ctx;
-}
-
-template <class T>
-StagePtr<T> configure_stage(const PipelineConfig& config, const StageConfig& stage, Stages* stages) {
-  StagePtr<T> s = stage.library->create_as<T>();
-  try {
-    s->configure(stage.params, make_context(config, stage));
-  } catch (const ConfigError& e) {
-    // Plugins raise issues without knowing where they sit in the pipeline: say it.
-    std::vector<ConfigIssue> issues = e.issues();
-    for (auto& i : issues) {
-      if (i.location.empty()) i.location = config.file.empty() ? stage.key_path : config.file.string();
-      if (i.key_path.empty()) i.key_path = stage.key_path;
-      else if (i.key_path.rfind(stage.key_path, 0) != 0) i.key_path = stage.key_path + "." + i.key_path;
-      i.message = "plugin '" + stage.plugin + "': " + i.message;
-    }
-    throw ConfigError(std::move(issues));
-  } catch (const std::exception& e) {
-    throw StageError(stage.key_path, "plugin '" + stage.plugin + "' failed to configure: " + e.what());
-  }
-  stages->configured.push_back(s.get());
-  return s;
-}
-
-void close_quietly(const std::vector<Stage*>& stages) {
-  for (auto it = stages.rbegin(); it != stages.rend(); ++it) {
-    try {
-      (*it)->close();
-    } catch (...) {
-    }
-  }
-}
-
 class Progress {
  public:
   Progress(std::ostream* out, std::optional<std::size_t> total) : out_(out), total_(total) {}
-  void update(std::uint64_t frames, Clock::time_point start, bool force = false) {
+  void update(std::uint64_t frames, Clock::time_point start) {
     if (out_ == nullptr) return;
     const auto now = Clock::now();
-    if (!force && now - last_ < std::chrono::milliseconds(500)) return;
+    if (now - last_ < std::chrono::milliseconds(500)) return;
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start).count();
     const double fps = elapsed > 0 ? frames / elapsed : 0;
@@ -165,6 +56,168 @@ class Progress {
   bool shown_ = false;
 };
 
+// ---- the work of each stage kind --------------------------------------------------------
+
+class SourceWork final : public StageWork {
+ public:
+  SourceWork(const StageConfig& c, Source& source) : StageWork(c.key_path, c.plugin), source_(source) {}
+  bool produce(Output& out) override {
+    const auto t0 = Clock::now();
+    std::optional<Frame> frame = source_.next();
+    if (!frame) return false;
+    timings.add(ms_since(t0));
+    auto item = std::make_unique<Item>();
+    item->result.index = index_++;
+    item->result.frame = std::move(*frame);
+    item->produced = Clock::now();
+    out.push(std::move(item));
+    return true;
+  }
+  void process(ItemPtr, Output&) override {}
+
+ private:
+  Source& source_;
+  std::uint64_t index_ = 0;
+};
+
+class DetectorWork final : public StageWork {
+ public:
+  DetectorWork(const StageConfig& c, Detector& d) : StageWork(c.key_path, c.plugin), detector_(d) {}
+  void process(ItemPtr item, Output& out) override {
+    const auto t0 = Clock::now();
+    item->result.detections = detector_.detect(item->result.frame);
+    timings.add(ms_since(t0));
+    out.push(std::move(item));
+  }
+
+ private:
+  Detector& detector_;
+};
+
+class SolverWork final : public StageWork {
+ public:
+  SolverWork(const StageConfig& c, Solver& s, bool has_filter)
+      : StageWork(c.key_path, c.plugin), solver_(s), has_filter_(has_filter) {}
+  void process(ItemPtr item, Output& out) override {
+    FrameResult& r = item->result;
+    const auto t0 = Clock::now();
+    r.raw_pose = solver_.solve(r.frame, r.detections);
+    timings.add(ms_since(t0));
+    if (!has_filter_) r.pose = r.raw_pose;
+    out.push(std::move(item));
+  }
+
+ private:
+  Solver& solver_;
+  bool has_filter_;
+};
+
+// Holds frames until the filter releases their estimates (every input comes out once, in order).
+class FilterWork final : public StageWork {
+ public:
+  FilterWork(const StageConfig& c, Filter& f) : StageWork(c.key_path, c.plugin), filter_(f) {}
+  void process(ItemPtr item, Output& out) override {
+    if (!item->result.raw_pose) throw StageError(stage(), "the filter got a frame without a pose (no solver?)");
+    const auto t0 = Clock::now();
+    std::vector<PoseEstimate> outs = filter_.push(*item->result.raw_pose);
+    timings.add(ms_since(t0));
+    held_.push_back(std::move(item));
+    if (held_.size() > kMaxHeldImages) held_[held_.size() - kMaxHeldImages - 1]->result.frame.image.release();
+    release(outs, out);
+  }
+  void finish(Output& out) override {
+    std::vector<PoseEstimate> outs = filter_.flush();
+    release(outs, out);
+    if (!out.closed() && !held_.empty())
+      throw StageError(stage(), std::to_string(held_.size()) + " estimates never came out after flush()");
+  }
+
+ private:
+  void release(std::vector<PoseEstimate>& outs, Output& out) {
+    if (outs.size() > held_.size())
+      throw StageError(stage(), "returned " + std::to_string(outs.size()) + " estimates for " +
+                                    std::to_string(held_.size()) + " pending (each input must come out once)");
+    for (auto& p : outs) {
+      ItemPtr item = std::move(held_.front());
+      held_.pop_front();
+      item->result.pose = std::move(p);
+      if (!out.push(std::move(item))) return;
+    }
+  }
+  Filter& filter_;
+  std::deque<ItemPtr> held_;
+};
+
+// One thread writes every frame to all sinks, in sink order, so rows of one frame are complete
+// in every sink before the next frame.
+class SinksWork final : public StageWork {
+ public:
+  struct Counters {
+    std::uint64_t frames = 0, detections = 0, valid = 0;
+    std::vector<float> latencies;
+  };
+  SinksWork(const std::vector<StageConfig>& configs, std::vector<StagePtr<Sink>>& sinks, Progress& progress,
+            Clock::time_point start)
+      : StageWork("sinks", "sinks"), configs_(configs), sinks_(sinks), progress_(progress), start_(start),
+        per_sink(sinks.size()) {}
+  void process(ItemPtr item, Output&) override {
+    const FrameResult& r = item->result;
+    for (std::size_t i = 0; i < sinks_.size(); ++i) {
+      const auto t0 = Clock::now();
+      try {
+        sinks_[i]->write(r);
+      } catch (...) {
+        throw StageFailure{describe_current_exception(configs_[i].key_path, configs_[i].plugin)};
+      }
+      per_sink[i].add(ms_since(t0));
+    }
+    ++counters.frames;
+    counters.detections += r.detections.size();
+    if (r.pose && r.pose->valid) ++counters.valid;
+    counters.latencies.push_back(static_cast<float>(ms_since(item->produced)));
+    progress_.update(counters.frames, start_);
+  }
+
+  Counters counters;
+
+ private:
+  const std::vector<StageConfig>& configs_;
+  std::vector<StagePtr<Sink>>& sinks_;
+  Progress& progress_;
+  Clock::time_point start_;
+
+ public:
+  std::vector<Timings> per_sink;
+};
+
+// ---- making the stages -------------------------------------------------------------------
+
+struct Stages {
+  // Declared first, destroyed last: stages hold views into it and objects from it.
+  std::shared_ptr<SharedObjectStore> shared;
+  StagePtr<Source> source;
+  StagePtr<Detector> detector;
+  StagePtr<Solver> solver;
+  StagePtr<Filter> filter;
+  std::vector<StagePtr<Sink>> sinks;
+  std::vector<Stage*> configured;  // in configure order, for closing after a failure
+
+  template <class T>
+  StagePtr<T> make(const StageConfig& config, StageEnvironment& env) {
+    StagePtr<T> s = make_stage<T>(config, env);
+    configured.push_back(s.get());
+    return s;
+  }
+  void close_quietly() {
+    for (auto it = configured.rbegin(); it != configured.rend(); ++it) {
+      try {
+        (*it)->close();
+      } catch (...) {
+      }
+    }
+  }
+};
+
 }  // namespace
 
 RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
@@ -172,174 +225,66 @@ RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
   // The source comes before the stages that use the camera, because it may carry its own
   // calibration (a bag's camera_info), which then replaces the pipeline's for them.
   Stages st;
-  PipelineConfig effective = config;
+  StageEnvironment env = environment_of(config);
+  st.shared = env.shared;
   try {
-    for (const auto& s : config.sinks) st.sinks.push_back(configure_stage<Sink>(config, s, &st));
-    st.source = configure_stage<Source>(config, config.source, &st);
-    if (auto camera = st.source->camera_model()) effective.camera = std::move(camera);
-    if (config.filter) st.filter = configure_stage<Filter>(effective, *config.filter, &st);
-    if (config.solver) st.solver = configure_stage<Solver>(effective, *config.solver, &st);
-    if (config.detector) st.detector = configure_stage<Detector>(effective, *config.detector, &st);
+    for (const auto& s : config.sinks) st.sinks.push_back(st.make<Sink>(s, env));
+    st.source = st.make<Source>(config.source, env);
+    if (auto camera = st.source->camera_model()) env.camera = std::move(camera);
+    if (config.filter) st.filter = st.make<Filter>(*config.filter, env);
+    if (config.solver) st.solver = st.make<Solver>(*config.solver, env);
+    if (config.detector) st.detector = st.make<Detector>(*config.detector, env);
   } catch (...) {
-    close_quietly(st.configured);
+    st.close_quietly();
+    st.shared->end_run();
     throw;
   }
 
   const bool live = st.source->is_live();
   const std::size_t capacity = std::max<std::size_t>(1, options.queue_capacity);
-  // Queue 0 follows the source; one more after each middle stage.
-  std::vector<std::unique_ptr<Queue>> queues;
-  queues.push_back(std::make_unique<Queue>(live ? 1 : capacity, live));
-  ErrorSlot error;
-  std::atomic<bool> interrupted{false};
-  Timings t_source, t_detector, t_solver, t_filter;
-  std::vector<Timings> t_sinks(st.sinks.size());
-  std::vector<float> latencies;
-  std::uint64_t frames = 0, detections = 0, valid = 0;
   const auto start = Clock::now();
   Progress progress(live ? nullptr : options.progress, st.source->frame_count());
 
+  // The chain, in order; queue i connects work i and work i + 1.
+  std::vector<std::unique_ptr<StageWork>> works;
+  works.push_back(std::make_unique<SourceWork>(config.source, *st.source));
+  if (st.detector) works.push_back(std::make_unique<DetectorWork>(*config.detector, *st.detector));
+  if (st.solver) works.push_back(std::make_unique<SolverWork>(*config.solver, *st.solver, st.filter != nullptr));
+  if (st.filter) works.push_back(std::make_unique<FilterWork>(*config.filter, *st.filter));
+  auto sinks_work = std::make_unique<SinksWork>(config.sinks, st.sinks, progress, start);
+  SinksWork* sinks = sinks_work.get();
+  works.push_back(std::move(sinks_work));
+
+  std::vector<std::unique_ptr<Queue>> queues;
+  for (std::size_t i = 0; i + 1 < works.size(); ++i)
+    queues.push_back(std::make_unique<Queue>(i == 0 && live ? 1 : capacity, i == 0 && live));
+
+  RunControl control(options.stop);
+  // An error or a stop wakes whatever may wait on a stage that is gone: a live source blocked
+  // in next(), a source waiting for feedback through a shared object.
+  control.set_on_ending([&] {
+    st.source->interrupt();
+    st.shared->end_run();
+  });
+  std::atomic<bool> interrupted{false};
+
   std::vector<std::thread> threads;
-
-  // ---- source ----
-  threads.emplace_back([&, out = queues[0].get()] {
-    std::uint64_t index = 0;
-    try {
-      while (true) {
-        if (options.stop && options.stop->load()) {
-          interrupted = true;
-          break;
-        }
-        const auto t0 = Clock::now();
-        std::optional<Frame> frame = st.source->next();
-        if (!frame) break;
-        t_source.add(ms_since(t0));
-        auto item = std::make_unique<Item>();
-        item->result.index = index++;
-        item->result.frame = std::move(*frame);
-        item->produced = Clock::now();
-        if (!out->push(std::move(item))) break;  // downstream failed
-      }
-    } catch (const std::exception& e) {
-      error.set(describe_exception("source", e));
-    }
-    out->close();
-  });
-
-  // ---- middle stages: each pops from the last queue and pushes to a new one ----
-  auto add_stage = [&](auto work) {
-    Queue* in = queues.back().get();
-    queues.push_back(std::make_unique<Queue>(capacity, false));
-    Queue* out = queues.back().get();
-    threads.emplace_back([&, in, out, work]() mutable {
-      try {
-        work(in, out);
-      } catch (const std::exception& e) {
-        error.set(e.what());
-        in->close();  // upstream stops producing
-      }
-      out->close();
-    });
-  };
-  auto guarded = [](const char* stage, auto&& fn) {
-    try {
-      fn();
-    } catch (const StageError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw StageError(stage, e.what());
-    }
-  };
-
-  if (st.detector) {
-    add_stage([&](Queue* in, Queue* out) {
-      while (auto item = in->pop()) {
-        const auto t0 = Clock::now();
-        guarded("detector", [&] { (*item)->result.detections = st.detector->detect((*item)->result.frame); });
-        t_detector.add(ms_since(t0));
-        if (!out->push(std::move(*item))) return;
-      }
-    });
-  }
-  if (st.solver) {
-    add_stage([&](Queue* in, Queue* out) {
-      const bool has_filter = static_cast<bool>(st.filter);
-      while (auto item = in->pop()) {
-        FrameResult& r = (*item)->result;
-        const auto t0 = Clock::now();
-        guarded("solver", [&] { r.raw_pose = st.solver->solve(r.frame, r.detections); });
-        t_solver.add(ms_since(t0));
-        if (!has_filter) r.pose = r.raw_pose;
-        if (!out->push(std::move(*item))) return;
-      }
-    });
-  }
-  if (st.filter) {
-    add_stage([&](Queue* in, Queue* out) {
-      std::deque<ItemPtr> held;
-      auto release = [&](std::vector<PoseEstimate>& outs) {
-        if (outs.size() > held.size())
-          throw StageError("filter", "returned " + std::to_string(outs.size()) + " estimates for " +
-                                         std::to_string(held.size()) + " pending (each input must come out once)");
-        for (auto& p : outs) {
-          ItemPtr item = std::move(held.front());
-          held.pop_front();
-          item->result.pose = std::move(p);
-          if (!out->push(std::move(item))) return false;
-        }
-        return true;
-      };
-      while (auto item = in->pop()) {
-        std::vector<PoseEstimate> outs;
-        const auto t0 = Clock::now();
-        guarded("filter", [&] { outs = st.filter->push(*(*item)->result.raw_pose); });
-        t_filter.add(ms_since(t0));
-        held.push_back(std::move(*item));
-        if (held.size() > kMaxHeldImages) held[held.size() - kMaxHeldImages - 1]->result.frame.image.release();
-        if (!release(outs)) return;
-      }
-      std::vector<PoseEstimate> outs;
-      guarded("filter", [&] { outs = st.filter->flush(); });
-      if (!release(outs)) return;
-      if (!held.empty())
-        throw StageError("filter", std::to_string(held.size()) + " estimates never came out after flush()");
+  for (std::size_t i = 0; i < works.size(); ++i) {
+    Queue* in = i == 0 ? nullptr : queues[i - 1].get();
+    Queue* out = i + 1 < works.size() ? queues[i].get() : nullptr;
+    threads.emplace_back([&, i, in, out] {
+      run_stage_loop(*works[i], in, out, control, &interrupted);
+      // The source is done: whatever waits on the run's shared objects may stop waiting.
+      if (i == 0) st.shared->end_run();
     });
   }
 
-  // ---- sinks: one thread writes to all of them, in order ----
-  threads.emplace_back([&, in = queues.back().get()] {
-    try {
-      while (auto item = in->pop()) {
-        const FrameResult& r = (*item)->result;
-        for (std::size_t i = 0; i < st.sinks.size(); ++i) {
-          const auto t0 = Clock::now();
-          try {
-            st.sinks[i]->write(r);
-          } catch (const StageError&) {
-            throw;
-          } catch (const std::exception& e) {
-            throw StageError(config.sinks[i].key_path, e.what());
-          }
-          t_sinks[i].add(ms_since(t0));
-        }
-        ++frames;
-        detections += r.detections.size();
-        if (r.pose && r.pose->valid) ++valid;
-        latencies.push_back(static_cast<float>(ms_since((*item)->produced)));
-        progress.update(frames, start);
-      }
-    } catch (const std::exception& e) {
-      error.set(e.what());
-      in->close();
-    }
-  });
-
-  // Wakes a live source blocked in next() when a stop is requested.
+  // A stop request from a signal handler cannot call interrupt() itself: poll it here.
   std::atomic<bool> finished{false};
-  std::thread interrupter([&] {
+  std::thread stop_watch([&] {
     while (!finished.load()) {
-      if (options.stop && options.stop->load()) {
-        st.source->interrupt();
+      if (control.stop_requested()) {
+        control.end();
         return;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -347,54 +292,51 @@ RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
   });
   for (auto& t : threads) t.join();
   finished = true;
-  interrupter.join();
+  stop_watch.join();
   progress.finish();
 
   RunStats stats;
-  stats.frames = frames;
-  stats.detections = detections;
-  stats.valid_poses = valid;
+  stats.frames = sinks->counters.frames;
+  stats.detections = sinks->counters.detections;
+  stats.valid_poses = sinks->counters.valid;
   stats.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  stats.fps = stats.wall_s > 0 ? frames / stats.wall_s : 0;
+  stats.fps = stats.wall_s > 0 ? stats.frames / stats.wall_s : 0;
   stats.interrupted = interrupted;
-  stats.dropped = queues[0]->dropped();
+  stats.dropped = queues.empty() ? 0 : queues[0]->dropped();
   {
     Timings lat;
-    lat.ms = std::move(latencies);
+    lat.ms = std::move(sinks->counters.latencies);
     StageStats l = lat.stats("", "");
     stats.latency_median_ms = l.median_ms;
     stats.latency_p95_ms = l.p95_ms;
   }
-  stats.stages.push_back(t_source.stats("source", config.source.plugin));
-  stats.stages.back().dropped = stats.dropped;
-  if (config.detector) stats.stages.push_back(t_detector.stats("detector", config.detector->plugin));
-  if (config.solver) stats.stages.push_back(t_solver.stats("solver", config.solver->plugin));
-  if (config.filter) stats.stages.push_back(t_filter.stats("filter", config.filter->plugin));
+  for (std::size_t i = 0; i + 1 < works.size(); ++i) stats.stages.push_back(works[i]->timings.stats(works[i]->stage(), works[i]->plugin()));
+  stats.stages.front().dropped = stats.dropped;
   for (std::size_t i = 0; i < st.sinks.size(); ++i)
-    stats.stages.push_back(t_sinks[i].stats(config.sinks[i].key_path, config.sinks[i].plugin));
+    stats.stages.push_back(sinks->per_sink[i].stats(config.sinks[i].key_path, config.sinks[i].plugin));
 
   // ---- close: every stage, even after an error, so every sink is flushed ----
-  auto close_one = [&](Stage* s, const std::string& name) {
+  auto close_one = [&](Stage* s, const StageConfig& c) {
     try {
       s->close();
-    } catch (const std::exception& e) {
-      error.set(name + ": close failed: " + e.what());
+    } catch (...) {
+      control.set_error(describe_current_exception(c.key_path, c.plugin) + " (while closing)");
     }
   };
-  close_one(st.source.get(), "source");
-  if (st.detector) close_one(st.detector.get(), "detector");
-  if (st.solver) close_one(st.solver.get(), "solver");
-  if (st.filter) close_one(st.filter.get(), "filter");
-  stats.error = error.get();
+  close_one(st.source.get(), config.source);
+  if (st.detector) close_one(st.detector.get(), *config.detector);
+  if (st.solver) close_one(st.solver.get(), *config.solver);
+  if (st.filter) close_one(st.filter.get(), *config.filter);
+  stats.error = control.error();
   for (std::size_t i = 0; i < st.sinks.size(); ++i) {
     try {
       st.sinks[i]->on_run_end(stats);
-    } catch (const std::exception& e) {
-      error.set(config.sinks[i].key_path + ": " + e.what());
+    } catch (...) {
+      control.set_error(describe_current_exception(config.sinks[i].key_path, config.sinks[i].plugin));
     }
-    close_one(st.sinks[i].get(), config.sinks[i].key_path);
+    close_one(st.sinks[i].get(), config.sinks[i]);
   }
-  stats.error = error.get();
+  stats.error = control.error();
   return stats;
 }
 

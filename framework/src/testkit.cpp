@@ -11,25 +11,14 @@ PluginRegistry PluginHarness::make_registry(const std::vector<std::filesystem::p
 PluginHarness::PluginHarness(const std::string& stage_yaml, PluginKind kind, HarnessOptions options)
     : registry_(make_registry(options.plugin_path)) {
   config_ = load_stage_text(stage_yaml, kind, options.base_dir, registry_);
-  if ((config_.library->needs() & kNeedsCamera) && !options.camera)
-    throw ConfigError(to_string(kind), "plugin '" + config_.plugin + "' needs a camera: set HarnessOptions::camera");
-  if ((config_.library->needs() & kNeedsMap) && !options.map)
-    throw ConfigError(to_string(kind), "plugin '" + config_.plugin + "' needs a map: set HarnessOptions::map");
-  stage_ = config_.library->create();
-  StageContext ctx;
-  ctx.stage = to_string(kind);
-  ctx.camera = options.camera;
-  ctx.map = options.map;
-  ctx.body_from_camera = options.body_from_camera;
-  ctx.pipeline_dir = options.base_dir;
-  try {
-    stage_->configure(config_.params, ctx);
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    // Re-thrown as our own type: the plugin's exception class dies with its library.
-    throw Error(std::string("plugin '") + config_.plugin + "' failed to configure: " + e.what());
-  }
+  StageEnvironment env;
+  env.camera = options.camera;
+  env.map = options.map;
+  env.body_from_camera = options.body_from_camera;
+  env.pipeline_dir = options.base_dir;
+  env.shared = options.shared ? options.shared : std::make_shared<SharedObjectStore>();
+  shared_ = env.shared;
+  stage_ = make_stage(config_, env);
 }
 
 PluginHarness::~PluginHarness() {

@@ -7,7 +7,7 @@ function(test_module target dir source)
   set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${dir}
                                              CXX_VISIBILITY_PRESET hidden)
 endfunction()
-foreach(p test_source test_detector test_solver test_hold_filter test_null_sink)
+foreach(p test_source test_detector test_solver test_hold_filter test_null_sink test_feedback_sink)
   test_module(${p} ${TEST_PLUGIN_DIR} test_plugins/${p}.cpp)
 endforeach()
 test_module(missing_entry ${FIXTURE_DIR}/missing_entry fixtures/missing_entry.cpp)
@@ -18,7 +18,7 @@ test_module(wrong_class ${FIXTURE_DIR}/wrong_class fixtures/wrong_class.cpp)
 test_module(dup_a ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
 test_module(dup_b ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
 configure_file(fixtures/not_a_library.so.txt ${FIXTURE_DIR}/not_elf/not_a_library.so COPYONLY)
-set(test_modules test_source test_detector test_solver test_hold_filter test_null_sink
+set(test_modules test_source test_detector test_solver test_hold_filter test_null_sink test_feedback_sink
     missing_entry abi_mismatch unknown_kind bad_name wrong_class dup_a dup_b)
 
 add_executable(framework_tests
@@ -30,6 +30,8 @@ add_executable(framework_tests
   test_bad_pipelines.cpp
   test_pipeline_config.cpp
   test_runner.cpp
+  test_stage_failures.cpp
+  test_shared_objects.cpp
   test_cli.cpp
   test_testkit.cpp)
 target_link_libraries(framework_tests PRIVATE yolotag GTest::gtest GTest::gtest_main opencv_imgcodecs)

@@ -125,3 +125,18 @@ TEST(Cli, ProgressLineOnATerminalOnlyAndQuietHidesIt) {
   EXPECT_EQ(piped.output.find("ETA"), std::string::npos) << piped.output;
   EXPECT_NE(piped.output.find("400 frames in"), std::string::npos) << "the summary is always printed: " << piped.output;
 }
+
+TEST(Cli, ACsvSinkOnAFullDiskExitsOneAtOnceNamingTheSink) {
+  const fs::path dir = test::fresh_dir("cli_full_disk");
+  // 10^8 frames would take minutes: the run must end as soon as the sink fails.
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 100000000}\n"
+                                   "sinks: [{plugin: csv, path: out.csv}]\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = test::run_command(run_cmd((dir / "p.yaml").string() + " --quiet --set sinks.0.path=/dev/full"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  // Process start and the plugin scan (every plugin library, ROS ones included) take most of
+  // it; the runner's own one-second bound is tested in test_stage_failures.cpp.
+  EXPECT_LT(seconds, 5.0) << "10^8 frames take minutes: the run did not stop at the failure";
+  EXPECT_NE(r.output.find("error: sinks.0 (csv): write to /dev/full failed"), std::string::npos) << r.output;
+}

@@ -136,7 +136,9 @@ TEST(PluginLoader, AStageKeepsItsLibraryLoaded) {
   void* still = dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD);
   ASSERT_NE(still, nullptr) << "library unloaded while its object lives";
   dlclose(still);
-  sink->configure(Params(), StageContext());
+  sink->configure(Params({{"fail_at", ParamValue(std::int64_t(-1))}, {"fail_with", ParamValue(std::string("stage_error"))},
+                         {"sleep_ms", ParamValue(0.0)}}),
+                  StageContext());
   sink->write(FrameResult());  // runs code from the library
   sink.reset();
   EXPECT_EQ(dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD), nullptr) << "library still loaded after its last object";

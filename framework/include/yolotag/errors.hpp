@@ -120,9 +120,11 @@ class StageError : public Error {
   ~StageError() override;
   StageError(std::string stage, std::string message);
   const std::string& stage() const { return stage_; }
+  const std::string& message() const { return message_; }  // without the stage prefix
 
  private:
   std::string stage_;
+  std::string message_;
 };
 
 }  // namespace yolotag

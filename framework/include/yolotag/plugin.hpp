@@ -17,10 +17,18 @@
 namespace yolotag {
 
 // Bump on any change to the descriptor, the stage interfaces or the data types they pass.
-constexpr std::uint32_t kAbiVersion = 2;
+constexpr std::uint32_t kAbiVersion = 3;
 
-// What a stage needs from the pipeline's static world; checked during validation.
-enum PluginNeeds : std::uint32_t { kNeedsNothing = 0, kNeedsCamera = 1u << 0, kNeedsMap = 1u << 1 };
+// What a stage needs from the pipeline's static world, and what a source can bring itself;
+// checked during validation and again when the stages are made (make_stage.hpp).
+enum PluginNeeds : std::uint32_t {
+  kNeedsNothing = 0,
+  kNeedsCamera = 1u << 0,
+  kNeedsMap = 1u << 1,
+  // A source whose input may carry its own calibration (a bag's camera_info): stages that need
+  // the camera are then accepted without `camera:`, and checked once the source is configured.
+  kMayProvideCamera = 1u << 2,
+};
 
 struct PluginDescriptor {
   std::uint32_t abi_version;  // == kAbiVersion of the SDK the plugin was built with

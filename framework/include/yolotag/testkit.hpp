@@ -14,6 +14,7 @@
 
 #include "yolotag/detector.hpp"
 #include "yolotag/filter.hpp"
+#include "yolotag/make_stage.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/sink.hpp"
@@ -28,15 +29,20 @@ struct HarnessOptions {
   std::shared_ptr<const LandmarkMap> map;
   Eigen::Isometry3d body_from_camera = Eigen::Isometry3d::Identity();
   std::filesystem::path base_dir = std::filesystem::current_path();  // for relative paths
+  // Shared objects (see shared_objects.hpp): give two harnesses the same store to test stages
+  // that share an object; null: a store of the harness's own.
+  std::shared_ptr<SharedObjectStore> shared;
 };
 
 class PluginHarness {
  public:
-  // Throws ConfigError (bad snippet) or UnknownPluginError.
+  // Throws ConfigError (bad snippet, unmet needs), UnknownPluginError or StageError (the
+  // plugin failed to configure); made by make_stage(), exactly as in a pipeline.
   PluginHarness(const std::string& stage_yaml, PluginKind kind, HarnessOptions options = {});
   ~PluginHarness();  // closes the stage if close() was not called
 
   const StageConfig& config() const { return config_; }
+  SharedObjectStore& shared() { return *shared_; }
   Stage& stage() { return *stage_; }
 
   // Source: frames until the end of input or `max_frames`.
@@ -55,6 +61,7 @@ class PluginHarness {
   T& as();
   PluginRegistry registry_;
   StageConfig config_;
+  std::shared_ptr<SharedObjectStore> shared_;  // before stage_: outlives it
   StagePtr<Stage> stage_;
   bool closed_ = false;
 };

@@ -298,4 +298,4 @@ void BagSource::close() {
 
 YOLOTAG_PLUGIN(yolotag::bag::BagSource, "bag", yolotag::PluginKind::kSource, "1.0.0",
                "replays a ROS 1 bag: images, ground truth interpolated to each frame",
-               yolotag::kNeedsNothing)
+               yolotag::kMayProvideCamera)

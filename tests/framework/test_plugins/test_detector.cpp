@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "yolotag/detector.hpp"
+#include "injected_failure.hpp"
 #include "yolotag/plugin.hpp"
 
 namespace {
@@ -21,15 +22,18 @@ class TestDetector final : public Detector {
     s.add("model", ParamType::kPath).optional().existing().describe("a path that must exist");
     s.add_string("label", "x").describe("a string");
     s.add_double("sleep_ms", 0.0).range(0, 10000).describe("simulated work per frame");
+    test::InjectedFailure::declare(s);
     s.add_bool("confidence_is_camera_width", false).describe("report the camera model's width / 1000 as confidence");
     return s;
   }
   void configure(const Params& p, const StageContext& c) override {
     threshold_ = p.get_double("threshold");
     sleep_ms_ = p.get_double("sleep_ms");
+    failure_.configure(p);
     if (p.get_bool("confidence_is_camera_width")) threshold_ = c.camera ? c.camera->width() / 1000.0 : 0.0;
   }
   std::vector<Detection> detect(const Frame& f) override {
+    failure_.check(std::int64_t(f.seq), "test detector");
     if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
     Detection d;
     d.id = f.image.empty() ? -1 : int(f.image.at<unsigned char>(0, 0));
@@ -41,6 +45,7 @@ class TestDetector final : public Detector {
 
  private:
   double threshold_ = 0.5, sleep_ms_ = 0;
+  test::InjectedFailure failure_;
 };
 }  // namespace
 

@@ -1,5 +1,6 @@
-// Test filter: non-causal, holds every estimate until flush() (like zero-phase filtering), and
-// shifts y by 1 so tests can see it ran.
+// Test filter: non-causal by default — holds every estimate until flush() (like zero-phase
+// filtering) — or causal with `hold: false`; shifts y by 1 so tests can see it ran.
+#include "injected_failure.hpp"
 #include "yolotag/filter.hpp"
 #include "yolotag/plugin.hpp"
 
@@ -8,11 +9,20 @@ using namespace yolotag;
 
 class HoldFilter final : public Filter {
  public:
-  static ParamSchema schema() { return {}; }
-  void configure(const Params&, const StageContext&) override {}
+  static ParamSchema schema() {
+    ParamSchema s;
+    s.add_bool("hold", true).describe("hold every estimate until flush (false: pass each through)");
+    test::InjectedFailure::declare(s);
+    return s;
+  }
+  void configure(const Params& p, const StageContext&) override {
+    hold_ = p.get_bool("hold");
+    failure_.configure(p);
+  }
   std::vector<PoseEstimate> push(const PoseEstimate& raw) override {
+    failure_.check(pushed_++, "test filter");
     held_.push_back(raw);
-    return {};
+    return hold_ ? std::vector<PoseEstimate>{} : flush();
   }
   std::vector<PoseEstimate> flush() override {
     for (auto& p : held_) p.world_from_body.translation().y() += 1.0;
@@ -20,7 +30,10 @@ class HoldFilter final : public Filter {
   }
 
  private:
+  bool hold_ = true;
+  std::int64_t pushed_ = 0;
   std::vector<PoseEstimate> held_;
+  test::InjectedFailure failure_;
 };
 }  // namespace
 

@@ -1,5 +1,9 @@
-// Test sink that only counts; for the runner-overhead benchmark, so file I/O does not hide
-// the runtime's own cost.
+// Test sink that only counts (for the runner-overhead benchmark, so file I/O does not hide the
+// runtime's own cost) and fails on request (for the runner's failure tests).
+#include <chrono>
+#include <thread>
+
+#include "injected_failure.hpp"
 #include "yolotag/plugin.hpp"
 #include "yolotag/sink.hpp"
 
@@ -8,12 +12,26 @@ using namespace yolotag;
 
 class NullSink final : public Sink {
  public:
-  static ParamSchema schema() { return {}; }
-  void configure(const Params&, const StageContext&) override {}
-  void write(const FrameResult& r) override { last_ = r.index; }
+  static ParamSchema schema() {
+    ParamSchema s;
+    test::InjectedFailure::declare(s);
+    s.add_double("sleep_ms", 0.0).range(0, 10000).describe("simulated work per frame");
+    return s;
+  }
+  void configure(const Params& p, const StageContext&) override {
+    failure_.configure(p);
+    sleep_ms_ = p.get_double("sleep_ms");
+  }
+  void write(const FrameResult& r) override {
+    failure_.check(std::int64_t(r.index), "test sink");
+    if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
+    last_ = r.index;
+  }
 
  private:
   std::uint64_t last_ = 0;
+  double sleep_ms_ = 0;
+  test::InjectedFailure failure_;
 };
 }  // namespace
 

@@ -1,5 +1,6 @@
 // Test solver: a pose whose x is the frame's timestamp; needs the map so that validation of
 // kNeedsMap can be tested.
+#include "injected_failure.hpp"
 #include "yolotag/plugin.hpp"
 #include "yolotag/solver.hpp"
 
@@ -11,10 +12,15 @@ class TestSolver final : public Solver {
   static ParamSchema schema() {
     ParamSchema s;
     s.add_int("invalid_every", 0).at_least(0).describe("every n-th frame has no pose (0: never)");
+    test::InjectedFailure::declare(s);
     return s;
   }
-  void configure(const Params& p, const StageContext&) override { invalid_every_ = p.get_int("invalid_every"); }
+  void configure(const Params& p, const StageContext&) override {
+    invalid_every_ = p.get_int("invalid_every");
+    failure_.configure(p);
+  }
   PoseEstimate solve(const Frame& f, const std::vector<Detection>& d) override {
+    failure_.check(std::int64_t(f.seq), "test solver");
     if (invalid_every_ > 0 && f.seq % std::uint64_t(invalid_every_) == 0)
       return PoseEstimate::invalid(f.t, "test: no pose");
     PoseEstimate p;
@@ -28,6 +34,7 @@ class TestSolver final : public Solver {
 
  private:
   std::int64_t invalid_every_ = 0;
+  test::InjectedFailure failure_;
 };
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "yolotag/errors.hpp"
+#include "yolotag/feedback_channel.hpp"
 #include "yolotag/plugin.hpp"
 #include "yolotag/source.hpp"
 
@@ -30,9 +31,11 @@ class TestSource final : public Source {
     s.add_int("ready_after", 100).at_least(0).describe("see ready_file");
     s.add_bool("block_at_end", false).describe("after `count` frames, block in next() until interrupt()");
     s.add_int("own_camera_width", 0).at_least(0).describe("report a calibration of this width (0: none)");
+    s.add_string("feedback", "").describe("a FeedbackChannel<double> to close a loop through: frame n's ground-truth x is the value published for frame n - feedback_delay (\"\": none)");
+    s.add_int("feedback_delay", 1).at_least(1).describe("see feedback");
     return s;
   }
-  void configure(const Params& p, const StageContext&) override {
+  void configure(const Params& p, const StageContext& c) override {
     count_ = p.get_int("count");
     fps_ = p.get_double("fps");
     w_ = int(p.get_int("width"));
@@ -45,6 +48,10 @@ class TestSource final : public Source {
     ready_file_ = p.get_string("ready_file");
     ready_after_ = p.get_int("ready_after");
     block_at_end_ = p.get_bool("block_at_end");
+    feedback_delay_ = p.get_int("feedback_delay");
+    if (const std::string name = p.get_string("feedback"); !name.empty())
+      feedback_ = c.shared->get_or_create<FeedbackChannel<double>>(
+          name, [] { return std::make_unique<FeedbackChannel<double>>(); });
     if (const auto w = p.get_int("own_camera_width"); w > 0)
       camera_ = std::make_shared<CameraModel>(int(w), 10, cv::Matx33d(100, 0, 5, 0, 100, 5, 0, 0, 1),
                                               std::array<double, 5>{});
@@ -66,6 +73,12 @@ class TestSource final : public Source {
       return std::nullopt;
     }
     if (i_ == fail_at_) throw StageError("source", "test source: simulated damage at frame " + std::to_string(i_));
+    double x = 0.01 * double(i_);
+    if (feedback_ && i_ >= feedback_delay_) {
+      const std::optional<double> v = feedback_->wait_for(std::uint64_t(i_ - feedback_delay_));
+      if (!v) return std::nullopt;  // the run is ending
+      x = *v;
+    }
     if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
     Frame f;
     f.seq = std::uint64_t(i_);
@@ -73,7 +86,7 @@ class TestSource final : public Source {
     f.image = cv::Mat(h_, w_, CV_8UC1, cv::Scalar(index_pattern_ ? int(i_ % 256) : 0));
     if (gt_) {
       Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-      p.translation() = Eigen::Vector3d(0.01 * double(i_), 1.0, 0.95);
+      p.translation() = Eigen::Vector3d(x, 1.0, 0.95);
       f.gt_world_from_body = p;
     }
     ++i_;
@@ -84,7 +97,8 @@ class TestSource final : public Source {
   std::optional<std::size_t> frame_count() const override { return std::size_t(count_); }
 
  private:
-  std::int64_t count_ = 0, i_ = 0, fail_at_ = -1, ready_after_ = 100;
+  std::int64_t count_ = 0, i_ = 0, fail_at_ = -1, ready_after_ = 100, feedback_delay_ = 1;
+  std::shared_ptr<FeedbackChannel<double>> feedback_;
   std::string ready_file_;
   bool block_at_end_ = false, interrupted_ = false;
   std::shared_ptr<const CameraModel> camera_;

@@ -13,26 +13,70 @@ bool valid_name(const char* name) {
 }
 }  // namespace
 
-std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& file) {
-  const std::string path = file.string();
+namespace {
+void* open_handle(const std::string& path) {
   // RTLD_LOCAL: two plugins may use different versions of the same helper symbols.
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = dlerror();
     throw LibraryOpenError(path, std::string("dlopen failed: ") + (why ? why : "unknown error"));
   }
-  // From here on the handle is owned by the object, so every throw below closes it.
-  std::shared_ptr<PluginLibrary> lib(new PluginLibrary());
-  lib->handle_ = handle;
-  lib->path_ = file;
+  return handle;
+}
+}  // namespace
+
+std::vector<std::shared_ptr<PluginLibrary>> PluginLibrary::open_all(const std::filesystem::path& file) {
+  const std::string path = file.string();
+  // Each object owns one dlopen() reference (dlopen counts them), so the library stays loaded
+  // while any of its plugins' objects lives. From here on every throw closes what was opened.
+  auto make = [&]() {
+    std::shared_ptr<PluginLibrary> lib(new PluginLibrary());
+    lib->handle_ = open_handle(path);
+    lib->path_ = file;
+    return lib;
+  };
+  std::shared_ptr<PluginLibrary> first = make();
 
   dlerror();
-  void* symbol = dlsym(handle, YOLOTAG_PLUGIN_ENTRY_SYMBOL);
+  if (void* set_symbol = dlsym(first->handle_, YOLOTAG_PLUGIN_SET_ENTRY_SYMBOL)) {
+    const PluginDescriptorSet* set = reinterpret_cast<yolotag_plugin_descriptors_fn>(set_symbol)();
+    if (set == nullptr) throw InvalidDescriptorError(path, "entry point returned a null descriptor set");
+    // The ABI version is the first field at every ABI version: read it before anything else.
+    const std::uint32_t abi = *reinterpret_cast<const std::uint32_t*>(set);
+    if (abi != kAbiVersion) throw AbiMismatchError(path, abi, kAbiVersion);
+    if (set->count == 0 || set->descriptors == nullptr)
+      throw InvalidDescriptorError(path, "descriptor set declares no plugins");
+    std::vector<std::shared_ptr<PluginLibrary>> out;
+    for (std::uint32_t i = 0; i < set->count; ++i) {
+      std::shared_ptr<PluginLibrary> lib = i == 0 ? first : make();
+      lib->adopt(set->descriptors[i]);
+      for (const auto& earlier : out)
+        if (earlier->name() == lib->name())
+          throw InvalidDescriptorError(path, "declares plugin '" + lib->name() + "' twice");
+      out.push_back(std::move(lib));
+    }
+    return out;
+  }
+
+  void* symbol = dlsym(first->handle_, YOLOTAG_PLUGIN_ENTRY_SYMBOL);
   if (symbol == nullptr)
-    throw MissingEntryPointError(path, "no entry point '" YOLOTAG_PLUGIN_ENTRY_SYMBOL
+    throw MissingEntryPointError(path, "no entry point '" YOLOTAG_PLUGIN_ENTRY_SYMBOL "' or '"
+                                       YOLOTAG_PLUGIN_SET_ENTRY_SYMBOL
                                        "' (is it a yolotag plugin built with YOLOTAG_PLUGIN?)");
-  auto entry = reinterpret_cast<yolotag_plugin_descriptor_fn>(symbol);
-  const PluginDescriptor* d = entry();
+  first->adopt(reinterpret_cast<yolotag_plugin_descriptor_fn>(symbol)());
+  return {first};
+}
+
+std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& file) {
+  auto all = open_all(file);
+  if (all.size() != 1)
+    throw InvalidDescriptorError(file.string(), "declares " + std::to_string(all.size()) +
+                                                    " plugins; open it with PluginLibrary::open_all");
+  return all.front();
+}
+
+void PluginLibrary::adopt(const PluginDescriptor* d) {
+  const std::string path = path_.string();
   if (d == nullptr) throw InvalidDescriptorError(path, "entry point returned a null descriptor");
   // The ABI version is the first field at every ABI version: read it before anything else.
   const std::uint32_t abi = *reinterpret_cast<const std::uint32_t*>(d);
@@ -46,21 +90,20 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const std::filesystem::path& 
                                            "' must match [a-z][a-z0-9_]*");
   if (d->create == nullptr || d->schema == nullptr)
     throw InvalidDescriptorError(path, "descriptor has no factory or no schema function");
-  lib->descriptor_ = d;
-  lib->name_ = d->name;
-  lib->kind_ = static_cast<PluginKind>(d->kind);
-  lib->version_ = d->version ? d->version : "";
-  lib->description_ = d->description ? d->description : "";
-  lib->needs_ = d->needs;
+  descriptor_ = d;
+  name_ = d->name;
+  kind_ = static_cast<PluginKind>(d->kind);
+  version_ = d->version ? d->version : "";
+  description_ = d->description ? d->description : "";
+  needs_ = d->needs;
   try {
-    lib->schema_ = d->schema();
+    schema_ = d->schema();
   } catch (const std::exception& e) {
     throw InvalidDescriptorError(path, std::string("schema() threw: ") + e.what());
   }
-  for (const auto& spec : lib->schema_.specs())
+  for (const auto& spec : schema_.specs())
     if (spec.name == "plugin")
       throw InvalidDescriptorError(path, "parameter name 'plugin' is reserved");
-  return lib;
 }
 
 PluginLibrary::~PluginLibrary() {

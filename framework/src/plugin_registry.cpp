@@ -74,7 +74,8 @@ void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
     std::sort(files.begin(), files.end());  // deterministic: name order
     for (const auto& file : files) {
       try {
-        add(PluginLibrary::open(file), priority);
+        // One library may declare several plugins; each is registered on its own.
+        for (auto& library : PluginLibrary::open_all(file)) add(std::move(library), priority);
       } catch (const DuplicatePluginError& e) {
         failures_.push_back({file, e.what(), type_name(e)});
         ambiguous_.emplace_back(e.name(), e.what());

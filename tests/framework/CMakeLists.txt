@@ -17,9 +17,10 @@ test_module(bad_name ${FIXTURE_DIR}/bad_name fixtures/bad_name.cpp)
 test_module(wrong_class ${FIXTURE_DIR}/wrong_class fixtures/wrong_class.cpp)
 test_module(dup_a ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
 test_module(dup_b ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
+test_module(two_plugins ${FIXTURE_DIR}/two_plugins fixtures/two_plugins.cpp)
 configure_file(fixtures/not_a_library.so.txt ${FIXTURE_DIR}/not_elf/not_a_library.so COPYONLY)
 set(test_modules test_source test_detector test_solver test_hold_filter test_null_sink
-    missing_entry abi_mismatch unknown_kind bad_name wrong_class dup_a dup_b)
+    missing_entry abi_mismatch unknown_kind bad_name wrong_class dup_a dup_b two_plugins)
 
 add_executable(framework_tests
   test_params.cpp

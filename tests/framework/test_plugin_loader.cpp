@@ -93,6 +93,21 @@ TEST(PluginLoader, DuplicateNameInOneDirectoryIsAnErrorNamingBothFiles) {
                DuplicatePluginError);
 }
 
+TEST(PluginLoader, OneLibraryMayDeclareSeveralPlugins) {
+  const std::string file = std::string(FIXTURE_DIR) + "/two_plugins/two_plugins.so";
+  const auto all = PluginLibrary::open_all(file);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0]->name(), "pair_a");
+  EXPECT_EQ(all[1]->name(), "pair_b");
+  EXPECT_THROW(PluginLibrary::open(file), InvalidDescriptorError);
+  PluginRegistry r;
+  r.scan({std::string(FIXTURE_DIR) + "/two_plugins"});
+  EXPECT_EQ(r.names(PluginKind::kSink), (std::vector<std::string>{"pair_a", "pair_b"}));
+  // Each plugin's objects keep the one library loaded.
+  StagePtr<Sink> sink = r.get(PluginKind::kSink, "pair_b")->create_as<Sink>();
+  sink->configure(Params(), StageContext());
+}
+
 TEST(PluginLoader, EarlierDirectoryShadowsALaterOne) {
   PluginRegistry r;
   r.add(PluginLibrary::open(std::string(FIXTURE_DIR) + "/duplicate/dup_b.so"), 1);

@@ -8,6 +8,13 @@
 //   YOLOTAG_PLUGIN(MySink, "my_sink", yolotag::PluginKind::kSink, "1.0.0", "what it does",
 //                  yolotag::kNeedsNothing)
 // where MySink has a default constructor and `static yolotag::ParamSchema schema();`.
+//
+// One library may declare several plugins that share its code (GStreamer's habit: one plugin
+// library, several elements), e.g. the `epnp` and `ippe` solvers:
+//   YOLOTAG_PLUGINS(YOLOTAG_DESCRIBE(EpnpSolver, "epnp", yolotag::PluginKind::kSolver, ...),
+//                   YOLOTAG_DESCRIBE(IppeSolver, "ippe", yolotag::PluginKind::kSolver, ...))
+// The library then exports `yolotag_plugin_descriptors` instead, a PluginDescriptorSet; the
+// loader checks each descriptor as it checks a single one.
 
 #include <cstdint>
 
@@ -33,13 +40,41 @@ struct PluginDescriptor {
   Stage* (*create)();         // a new, unconfigured stage; the runtime owns it
 };
 
+// The plugins of a library that declares several. abi_version first, as in a descriptor.
+struct PluginDescriptorSet {
+  std::uint32_t abi_version;  // == kAbiVersion
+  std::uint32_t count;
+  const PluginDescriptor* const* descriptors;  // count entries
+};
+
 }  // namespace yolotag
 
 extern "C" {
 using yolotag_plugin_descriptor_fn = const yolotag::PluginDescriptor* (*)();
+using yolotag_plugin_descriptors_fn = const yolotag::PluginDescriptorSet* (*)();
 }
 
 #define YOLOTAG_PLUGIN_ENTRY_SYMBOL "yolotag_plugin_descriptor"
+#define YOLOTAG_PLUGIN_SET_ENTRY_SYMBOL "yolotag_plugin_descriptors"
+
+// One descriptor, for YOLOTAG_PLUGINS: a pointer to a static PluginDescriptor.
+#define YOLOTAG_DESCRIBE(CLASS, NAME, KIND, VERSION, DESCRIPTION, NEEDS)                       \
+  []() -> const ::yolotag::PluginDescriptor* {                                                 \
+    static const ::yolotag::PluginDescriptor descriptor{                                       \
+        ::yolotag::kAbiVersion, NAME, static_cast<std::uint32_t>(KIND), VERSION, DESCRIPTION,   \
+        static_cast<std::uint32_t>(NEEDS), &CLASS::schema,                                    \
+        []() -> ::yolotag::Stage* { return new CLASS(); }};                                     \
+    return &descriptor;                                                                        \
+  }()
+
+#define YOLOTAG_PLUGINS(...)                                                                   \
+  extern "C" __attribute__((visibility("default"))) const ::yolotag::PluginDescriptorSet*     \
+  yolotag_plugin_descriptors() {                                                               \
+    static const ::yolotag::PluginDescriptor* const list[] = {__VA_ARGS__};                    \
+    static const ::yolotag::PluginDescriptorSet set{                                           \
+        ::yolotag::kAbiVersion, static_cast<std::uint32_t>(sizeof(list) / sizeof(list[0])), list}; \
+    return &set;                                                                               \
+  }
 
 #define YOLOTAG_PLUGIN(CLASS, NAME, KIND, VERSION, DESCRIPTION, NEEDS)                        \
   extern "C" __attribute__((visibility("default"))) const ::yolotag::PluginDescriptor*      \

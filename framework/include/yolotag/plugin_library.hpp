@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "yolotag/errors.hpp"
 #include "yolotag/plugin.hpp"
@@ -29,7 +30,11 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
   // dlopen()s the file and checks its descriptor. Throws LibraryOpenError,
   // MissingEntryPointError, AbiMismatchError, UnknownKindError or InvalidDescriptorError,
   // each naming the file.
+  // A library that declares several plugins (YOLOTAG_PLUGINS) is refused here: use open_all.
   static std::shared_ptr<PluginLibrary> open(const std::filesystem::path& file);
+  // Every plugin the library declares, one object each (each holds the library open), in
+  // declaration order. The same errors as open(), for any one descriptor.
+  static std::vector<std::shared_ptr<PluginLibrary>> open_all(const std::filesystem::path& file);
   ~PluginLibrary();
   PluginLibrary(const PluginLibrary&) = delete;
   PluginLibrary& operator=(const PluginLibrary&) = delete;
@@ -56,6 +61,8 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
 
  private:
   PluginLibrary() = default;
+  // Fills name, kind, ... from `d` after checking it; throws as open() documents.
+  void adopt(const PluginDescriptor* d);
   void* handle_ = nullptr;
   const PluginDescriptor* descriptor_ = nullptr;
   std::filesystem::path path_;

@@ -48,11 +48,46 @@ int list_plugins(const PluginRegistry& registry) {
   return 0;
 }
 
-int describe(const PluginRegistry& registry, const std::string& name) {
+// A markdown table cell: '|' would end the cell, a newline the row.
+std::string md_cell(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+// The parameter table of a plugin README, generated from the schema so it cannot drift
+// (cli/plugin_readmes.py writes it between the README's params markers and checks it).
+void describe_markdown(const PluginLibrary& lib) {
+  const auto& specs = lib.schema().specs();
+  if (specs.empty()) {
+    std::cout << "`" << lib.name() << "` has no parameters.\n";
+    return;
+  }
+  std::cout << "| parameter | type | default | description |\n| --- | --- | --- | --- |\n";
+  for (const auto& s : specs) {
+    std::string def = s.required ? "required" : "optional";
+    if (s.default_value) {
+      const std::string v = format_value(*s.default_value);
+      def = v.empty() ? "empty" : "`" + v + "`";
+    }
+    std::cout << "| `" << s.name << "` | " << md_cell(s.rule_text()) << " | " << md_cell(def) << " | " << md_cell(s.doc)
+              << " |\n";
+  }
+}
+
+int describe(const PluginRegistry& registry, const std::string& name, bool markdown) {
   auto lib = registry.find(name);
   if (!lib) {
     std::cerr << "error: no plugin named '" << name << "'; see yolotag-run --list-plugins\n";
     return 2;
+  }
+  if (markdown) {
+    describe_markdown(*lib);
+    return 0;
   }
   std::cout << lib->name() << " (" << to_string(lib->kind()) << ", version " << lib->version() << ")\n  "
             << lib->description() << "\n  file: " << lib->path().string() << "\n";
@@ -77,7 +112,7 @@ int main(int argc, char** argv) {
   CLI::App app{"yolotag-run: run a YoloTag localisation pipeline"};
   std::string pipeline_file, stats_json, describe_name;
   std::vector<std::string> sets, plugin_dirs;
-  bool validate = false, quiet = false, list = false;
+  bool validate = false, quiet = false, list = false, markdown = false;
   app.add_option("pipeline", pipeline_file, "pipeline YAML file");
   app.add_option("--set", sets, "override a value: key.path=value (e.g. sinks.0.path=out.csv)")->expected(1)->allow_extra_args(false)->take_all();
   app.add_flag("--validate", validate, "print the resolved pipeline (defaults filled) and exit");
@@ -86,6 +121,7 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", plugin_dirs, "extra plugin directory (searched first; repeatable)")->expected(1)->allow_extra_args(false)->take_all();
   app.add_flag("--list-plugins", list, "list the plugins found and exit");
   app.add_option("--describe", describe_name, "print a plugin's parameters and exit");
+  app.add_flag("--markdown", markdown, "with --describe: the parameters as a markdown table (for READMEs)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,7 +132,11 @@ int main(int argc, char** argv) {
   PluginRegistry registry;
   registry.scan(PluginRegistry::search_path(extra));
   if (list) return list_plugins(registry);
-  if (!describe_name.empty()) return describe(registry, describe_name);
+  if (markdown && describe_name.empty()) {
+    std::cerr << "error: --markdown goes with --describe NAME\n";
+    return 2;
+  }
+  if (!describe_name.empty()) return describe(registry, describe_name, markdown);
   if (pipeline_file.empty()) {
     std::cerr << app.help();
     return 2;

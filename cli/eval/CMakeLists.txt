@@ -1,10 +1,8 @@
-# Evaluation: the metrics library (no dependency on the plugin runtime), yolotag-eval and
-# yolotag-ab, and the plotting scripts they call.
+# Evaluation: the metrics library (include/, src/, tests/; no dependency on the plugin
+# runtime), yolotag-eval and yolotag-ab, and the plotting scripts they call.
 
 add_library(yolotag_eval STATIC
-  src/errors.cpp
   src/trajectory.cpp
-  src/csv_table.cpp
   src/trajectory_io.cpp
   src/pairing.cpp
   src/alignment.cpp
@@ -17,8 +15,9 @@ add_library(yolotag_eval STATIC
   src/bootstrap.cpp
 )
 target_include_directories(yolotag_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(yolotag_eval PUBLIC Eigen3::Eigen)
-target_compile_options(yolotag_eval PRIVATE -Wall -Wextra)
+# The common io library: its CSV reader, input errors, JSON, box and IoU.
+target_link_libraries(yolotag_eval PUBLIC Eigen3::Eigen yolotag_common)
+yolotag_target_defaults(yolotag_eval)
 
 # The plotting scripts go where the tools look for them: <prefix>/share/yolotag/plots, i.e.
 # ../share/yolotag/plots next to bin/ (build tree and install tree alike).
@@ -37,15 +36,15 @@ add_library(yolotag_ab_lib STATIC
 )
 target_include_directories(yolotag_ab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(yolotag_ab_lib PUBLIC yolotag_eval PRIVATE yaml-cpp)
-target_compile_options(yolotag_ab_lib PRIVATE -Wall -Wextra)
+yolotag_target_defaults(yolotag_ab_lib)
 
 add_executable(yolotag-eval tools/yolotag_eval_main.cpp)
 target_link_libraries(yolotag-eval PRIVATE yolotag_eval yolotag_ab_lib)
-target_compile_options(yolotag-eval PRIVATE -Wall -Wextra)
+yolotag_target_defaults(yolotag-eval)
 
 add_executable(yolotag-ab tools/yolotag_ab_main.cpp)
 target_link_libraries(yolotag-ab PRIVATE yolotag_eval yolotag_ab_lib yaml-cpp)
-target_compile_options(yolotag-ab PRIVATE -Wall -Wextra)
+yolotag_target_defaults(yolotag-ab)
 
 install(TARGETS yolotag-eval yolotag-ab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -54,4 +53,10 @@ find_package(benchmark QUIET)
 if(YOLOTAG_BUILD_TESTS AND benchmark_FOUND)
   add_executable(bench_curve_distance bench/bench_curve_distance.cpp)
   target_link_libraries(bench_curve_distance PRIVATE yolotag_eval benchmark::benchmark)
+  yolotag_target_defaults(bench_curve_distance)
+endif()
+
+# The library's and the tools' tests, beside them.
+if(YOLOTAG_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()

@@ -4,8 +4,8 @@ set(FIXTURE_DIR ${CMAKE_BINARY_DIR}/tests/fixtures)
 function(test_module target dir source)
   add_library(${target} MODULE ${source})
   target_link_libraries(${target} PRIVATE yolotag)
-  set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${dir}
-                                             CXX_VISIBILITY_PRESET hidden)
+  set_target_properties(${target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${dir})
+  yolotag_target_defaults(${target})
 endfunction()
 foreach(p test_source test_detector test_solver test_hold_filter test_null_sink)
   test_module(${p} ${TEST_PLUGIN_DIR} test_plugins/${p}.cpp)
@@ -34,6 +34,7 @@ add_executable(framework_tests
   test_cli.cpp
   test_testkit.cpp)
 target_link_libraries(framework_tests PRIVATE yolotag GTest::gtest GTest::gtest_main opencv_imgcodecs)
+yolotag_target_defaults(framework_tests)
 add_dependencies(framework_tests ${test_modules} yolotag-run)
 target_compile_definitions(framework_tests PRIVATE
   YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -54,6 +55,7 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_runner_overhead bench_runner_overhead.cpp)
   target_link_libraries(bench_runner_overhead PRIVATE yolotag benchmark::benchmark)
+  yolotag_target_defaults(bench_runner_overhead)
   add_dependencies(bench_runner_overhead ${test_modules})
   target_compile_definitions(bench_runner_overhead PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
     YOLOTAG_MAP="${PROJECT_SOURCE_DIR}/pipelines/config/lab_wall_map.yaml")

@@ -6,13 +6,14 @@
 #include <map>
 #include <sstream>
 
-#include "csv_table.hpp"
+#include "yolotag/common/box.hpp"
+#include "yolotag/common/csv.hpp"
 #include "yolotag_eval/errors.hpp"
 
 namespace yolotag::eval {
 
 std::vector<MarkerObservation> parse_marker_csv(const std::string& text, const std::string& name) {
-  detail::CsvTable table(text, name, /*require_rows=*/false);
+  common::CsvTable table(text, name, /*require_rows=*/false);
   const auto cols = table.require({"frame", "id", "x0", "y0", "x1", "y1", "x2", "y2", "x3", "y3"});
   const auto t_col = table.column("t");
   const auto conf_col = table.column("confidence");
@@ -38,46 +39,35 @@ std::vector<MarkerObservation> parse_marker_csv(const std::string& text, const s
 }
 
 std::vector<MarkerObservation> read_marker_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot open file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_marker_csv(buf.str(), path.string());
+  return parse_marker_csv(common::read_text_file(path.string()), path.string());
 }
 
 namespace {
 
-struct Box {
-  double x0, y0, x1, y1;
-};
-
-Box box_of(const MarkerObservation& m) {
-  Box b{m.corners[0].x(), m.corners[0].y(), m.corners[0].x(), m.corners[0].y()};
-  for (const auto& c : m.corners) {
-    b.x0 = std::min(b.x0, c.x());
-    b.y0 = std::min(b.y0, c.y());
-    b.x1 = std::max(b.x1, c.x());
-    b.y1 = std::max(b.y1, c.y());
-  }
-  return b;
-}
-
-double iou(const Box& a, const Box& b) {
-  const double iw = std::min(a.x1, b.x1) - std::max(a.x0, b.x0);
-  const double ih = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
-  if (iw <= 0 || ih <= 0) return 0.0;
-  const double inter = iw * ih;
-  const double uni = (a.x1 - a.x0) * (a.y1 - a.y0) + (b.x1 - b.x0) * (b.y1 - b.y0) - inter;
-  return uni > 0 ? inter / uni : 0.0;
+cv::Rect2d box_of(const MarkerObservation& m, const DetectionScoreOptions& o) {
+  std::array<cv::Point2d, 4> c;
+  for (std::size_t k = 0; k < 4; ++k) c[k] = cv::Point2d(m.corners[k].x(), m.corners[k].y());
+  const cv::Rect2d box = common::box_of(c);
+  if (o.image_width > 0 && o.image_height > 0) return box & cv::Rect2d(-0.5, -0.5, o.image_width, o.image_height);
+  return box;
 }
 
 }  // namespace
 
 DetectionScore score_detections(const std::vector<MarkerObservation>& detections,
                                 const std::vector<MarkerObservation>& ground_truth, double min_iou) {
+  DetectionScoreOptions o;
+  o.min_iou = min_iou;
+  return score_detections(detections, ground_truth, o);
+}
+
+DetectionScore score_detections(const std::vector<MarkerObservation>& detections,
+                                const std::vector<MarkerObservation>& ground_truth,
+                                const DetectionScoreOptions& options) {
+  const double min_iou = options.min_iou;
   DetectionScore s;
   s.min_iou = min_iou;
-  s.n_gt = ground_truth.size();
+  for (const auto& g : ground_truth) s.n_gt += g.counted ? 1 : 0;
   s.n_detections = detections.size();
   std::map<std::int64_t, std::vector<std::size_t>> det_by_frame, gt_by_frame;
   for (std::size_t i = 0; i < detections.size(); ++i) det_by_frame[detections[i].frame].push_back(i);
@@ -88,21 +78,27 @@ DetectionScore score_detections(const std::vector<MarkerObservation>& detections
     const auto git = gt_by_frame.find(frame);
     if (git == gt_by_frame.end()) continue;  // every detection in this frame is a false positive
     const auto& gts = git->second;
-    std::vector<bool> used(gts.size(), false);
+    std::vector<cv::Rect2d> gt_box;
+    for (std::size_t k : gts) gt_box.push_back(box_of(ground_truth[k], options));
+    std::vector<bool> used(gts.size(), false), found(gts.size(), false);
     std::stable_sort(dets.begin(), dets.end(), [&](std::size_t a, std::size_t b) {
       return detections[a].confidence > detections[b].confidence;
     });
     for (std::size_t di : dets) {
       const auto& d = detections[di];
-      const Box db = box_of(d);
+      const cv::Rect2d db = box_of(d, options);
       double best = min_iou;
       std::size_t best_k = gts.size();
-      bool overlaps_other_id = false;
+      bool overlaps_other_id = false, overlaps_dont_care = false;
       for (std::size_t k = 0; k < gts.size(); ++k) {
         const auto& g = ground_truth[gts[k]];
-        const double o = iou(db, box_of(g));
+        const double o = common::iou(db, gt_box[k]);
+        if (o >= min_iou) {
+          found[k] = true;
+          overlaps_dont_care |= !g.counted;
+        }
         if (g.id != d.id) {
-          overlaps_other_id |= o >= min_iou;
+          overlaps_other_id |= g.counted && o >= min_iou;
           continue;
         }
         if (!used[k] && o >= best) {
@@ -111,17 +107,30 @@ DetectionScore score_detections(const std::vector<MarkerObservation>& detections
         }
       }
       if (best_k == gts.size()) {
-        s.wrong_id += overlaps_other_id ? 1 : 0;
+        if (overlaps_dont_care) ++s.not_scored;
+        else s.wrong_id += overlaps_other_id ? 1 : 0;
+        continue;
+      }
+      const auto& g = ground_truth[gts[best_k]];
+      if (!g.counted) {  // a "don't care" marker: neither right nor wrong
+        ++s.not_scored;
         continue;
       }
       used[best_k] = true;
       ++s.matched;
-      const auto& g = ground_truth[gts[best_k]];
-      for (std::size_t c = 0; c < 4; ++c) corner_err.push_back((d.corners[c] - g.corners[c]).norm());
+      double sum = 0;
+      for (std::size_t c = 0; c < 4; ++c) {
+        const double e = (d.corners[c] - g.corners[c]).norm();
+        corner_err.push_back(e);
+        sum += e;
+      }
+      s.match_corner_mean_px.push_back(sum / 4);
     }
+    for (std::size_t k = 0; k < gts.size(); ++k) s.found_any_id += (found[k] && ground_truth[gts[k]].counted) ? 1 : 0;
   }
   if (s.n_gt > 0) s.recall = static_cast<double>(s.matched) / static_cast<double>(s.n_gt);
-  if (s.n_detections > 0) s.precision = static_cast<double>(s.matched) / static_cast<double>(s.n_detections);
+  const std::size_t scored = s.n_detections - s.not_scored;
+  if (scored > 0) s.precision = static_cast<double>(s.matched) / static_cast<double>(scored);
   if (!corner_err.empty()) {
     double sum = 0, sum2 = 0, mx = 0;
     for (double e : corner_err) {

@@ -1,142 +1,68 @@
 #include "yolotag_eval/json_writer.hpp"
 
-#include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace yolotag::eval {
 
-std::string JsonWriter::escape(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
+// Only the innermost open container ever grows, so the pointers to the outer ones (whose
+// storage holds the inner ones) stay valid.
+JsonWriter& JsonWriter::put(common::Json v, bool open) {
+  common::Json* slot = nullptr;
+  if (open_.empty()) {
+    root_ = std::move(v);
+    slot = &root_;
+  } else if (open_.back()->is_object()) {
+    if (!have_key_) throw std::logic_error("JsonWriter: a value in an object needs a key first");
+    have_key_ = false;
+    slot = &((*open_.back())[key_] = std::move(v));
+  } else {
+    open_.back()->push_back(std::move(v));
+    slot = &open_.back()->back();
   }
-  return out + "\"";
-}
-
-void JsonWriter::newline() {
-  if (indent_ <= 0) return;
-  out_ += '\n';
-  out_.append(first_.size() * static_cast<std::size_t>(indent_), ' ');
-}
-
-void JsonWriter::before_value() {
-  if (after_key_) {
-    after_key_ = false;
-    return;
-  }
-  if (!first_.empty()) {
-    if (!first_.back()) out_ += ',';
-    first_.back() = false;
-    newline();
-  }
-}
-
-JsonWriter& JsonWriter::begin_object() {
-  before_value();
-  out_ += '{';
-  first_.push_back(true);
+  if (open) open_.push_back(slot);
   return *this;
 }
 
-void JsonWriter::close(char bracket) {
-  if (first_.empty()) throw std::logic_error("JsonWriter: closing a container never opened");
-  const bool empty = first_.back();
-  first_.pop_back();
-  if (!empty) newline();
-  out_ += bracket;
-}
+JsonWriter& JsonWriter::begin_object() { return put(common::Json::object(), true); }
+JsonWriter& JsonWriter::begin_array() { return put(common::Json::array(), true); }
 
 JsonWriter& JsonWriter::end_object() {
-  close('}');
-  return *this;
-}
-
-JsonWriter& JsonWriter::begin_array() {
-  before_value();
-  out_ += '[';
-  first_.push_back(true);
+  if (open_.empty() || !open_.back()->is_object()) throw std::logic_error("JsonWriter: no object to close");
+  open_.pop_back();
   return *this;
 }
 
 JsonWriter& JsonWriter::end_array() {
-  close(']');
+  if (open_.empty() || !open_.back()->is_array()) throw std::logic_error("JsonWriter: no array to close");
+  open_.pop_back();
   return *this;
 }
 
 JsonWriter& JsonWriter::key(const std::string& k) {
-  before_value();
-  out_ += escape(k);
-  out_ += indent_ > 0 ? ": " : ":";
-  after_key_ = true;
+  if (open_.empty() || !open_.back()->is_object()) throw std::logic_error("JsonWriter: key outside an object");
+  key_ = k;
+  have_key_ = true;
   return *this;
 }
 
-JsonWriter& JsonWriter::value(double v) {
-  before_value();
-  if (!std::isfinite(v)) {
-    out_ += "null";
-    return *this;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  out_ += buf;
-  return *this;
-}
+JsonWriter& JsonWriter::value(double v) { return put(common::number_or_null(v), false); }
+JsonWriter& JsonWriter::value(long long v) { return put(common::Json(v), false); }
+JsonWriter& JsonWriter::value(bool v) { return put(common::Json(v), false); }
+JsonWriter& JsonWriter::value(const std::string& v) { return put(common::Json(v), false); }
+JsonWriter& JsonWriter::null() { return put(common::Json(nullptr), false); }
 
-JsonWriter& JsonWriter::value(long long v) {
-  before_value();
-  out_ += std::to_string(v);
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(bool v) {
-  before_value();
-  out_ += v ? "true" : "false";
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(const std::string& v) {
-  before_value();
-  out_ += escape(v);
-  return *this;
-}
-
-JsonWriter& JsonWriter::null() {
-  before_value();
-  out_ += "null";
-  return *this;
-}
-
-JsonWriter& JsonWriter::raw(const std::string& json) {
-  before_value();
-  out_ += json;
-  return *this;
-}
+JsonWriter& JsonWriter::raw(const std::string& json) { return put(common::Json::parse(json), false); }
 
 JsonWriter& JsonWriter::field_numbers(const std::string& k, const std::vector<double>& v) {
+  common::Json a = common::Json::array();
+  for (double x : v) a.push_back(common::number_or_null(x));
   key(k);
-  begin_array();
-  const int saved = indent_;
-  indent_ = 0;  // numbers on one line
-  for (double x : v) value(x);
-  end_array();
-  indent_ = saved;
-  return *this;
+  return put(std::move(a), false);
+}
+
+std::string JsonWriter::str() const {
+  if (!open_.empty()) throw std::logic_error("JsonWriter: str() with a container still open");
+  return common::dump_json(root_, indent_);
 }
 
 }  // namespace yolotag::eval

@@ -6,15 +6,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "csv_table.hpp"
+#include "yolotag/common/csv.hpp"
 #include "yolotag_eval/errors.hpp"
 
 namespace yolotag::eval {
 
 namespace {
 
-using detail::CsvRow;
-using detail::CsvTable;
+using common::CsvRow;
+using common::CsvTable;
 
 std::vector<std::string> split_whitespace(const std::string& line) {
   std::vector<std::string> out;
@@ -38,7 +38,7 @@ std::string first_content_line(const std::string& text) {
 bool all_numbers(const std::vector<std::string>& fields) {
   if (fields.empty()) return false;
   for (const auto& f : fields)
-    if (!detail::parse_finite(f)) return false;
+    if (!common::parse_finite(f)) return false;
   return true;
 }
 
@@ -153,7 +153,7 @@ LoadedTrajectory parse_tum(const std::string& text, const std::string& name) {
                            " fields; a TUM line has 8: t x y z qx qy qz qw");
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      const auto p = detail::parse_finite(fields[i]);
+      const auto p = common::parse_finite(fields[i]);
       if (!p)
         throw InputError(name, line_no,
                          "field " + std::to_string(i + 1) + " is not a finite number: '" +
@@ -179,7 +179,7 @@ LoadedTrajectory parse_trajectory(const std::string& text, const std::string& na
   const std::string first = first_content_line(text);
   if (first.empty()) throw InputError(name, 0, "empty file (no header, no rows)");
   if (all_numbers(split_whitespace(first))) return parse_tum(text, name);
-  if (all_numbers(detail::split_fields(first, ',')))
+  if (all_numbers(common::split_fields(first, ',')))
     throw InputError(name, 0,
                      "the first row is numbers: a CSV file needs a header naming x,y,z (a TUM "
                      "file has 8 space-separated numbers per line)");
@@ -187,11 +187,7 @@ LoadedTrajectory parse_trajectory(const std::string& text, const std::string& na
 }
 
 LoadedTrajectory read_trajectory_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot open file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_trajectory(buf.str(), path.string());
+  return parse_trajectory(common::read_text_file(path.string()), path.string());
 }
 
 void write_tum(const Trajectory& trajectory, std::ostream& out) {

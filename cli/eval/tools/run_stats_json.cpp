@@ -1,31 +1,29 @@
 #include "run_stats_json.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <limits>
 
+#include "yolotag/common/csv.hpp"
+#include "yolotag/common/json.hpp"
 #include "yolotag_eval/errors.hpp"
 
 namespace yolotag::eval {
 
 namespace {
 
-double num(const YAML::Node& n, const char* key) {
-  const YAML::Node v = n[key];
-  if (!v || !v.IsScalar()) return std::numeric_limits<double>::quiet_NaN();
-  try {
-    return v.as<double>();
-  } catch (const YAML::Exception&) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+using common::Json;
+
+double num(const Json& n, const char* key) {
+  const auto it = n.find(key);
+  if (it == n.end() || !it->is_number()) return std::numeric_limits<double>::quiet_NaN();
+  return it->get<double>();
 }
 
-std::string text(const YAML::Node& n, const char* key) {
-  const YAML::Node v = n[key];
-  return v && v.IsScalar() ? v.as<std::string>() : std::string();
+std::string text(const Json& n, const char* key) {
+  const auto it = n.find(key);
+  return it != n.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
-StageTiming stage_of(const YAML::Node& n, const std::string& name) {
+StageTiming stage_of(const Json& n, const std::string& name) {
   StageTiming s;
   s.stage = name.empty() ? text(n, "stage") : name;
   s.plugin = text(n, "plugin");
@@ -40,15 +38,14 @@ StageTiming stage_of(const YAML::Node& n, const std::string& name) {
 }  // namespace
 
 RunStatsSummary read_run_stats(const std::filesystem::path& path) {
-  YAML::Node root;
+  const std::string text_of_file = common::read_text_file(path.string());  // InputError when missing
+  Json root;
   try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::BadFile&) {
-    throw InputError(path.string(), 0, "cannot open the statistics file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1), "not valid JSON: " + e.msg);
+    root = Json::parse(text_of_file);
+  } catch (const Json::parse_error& e) {
+    throw InputError(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
-  if (!root.IsMap()) throw InputError(path.string(), 0, "the statistics file is not a JSON object");
+  if (!root.is_object()) throw InputError(path.string(), 0, "the statistics file is not a JSON object");
   RunStatsSummary r;
   r.frames = num(root, "frames");
   r.fps = num(root, "fps");
@@ -56,13 +53,13 @@ RunStatsSummary read_run_stats(const std::filesystem::path& path) {
   r.latency_median_ms = num(root, "latency_median_ms");
   r.latency_p95_ms = num(root, "latency_p95_ms");
   r.error = text(root, "error");
-  const YAML::Node stages = root["stages"];
-  if (stages && stages.IsMap()) {
-    for (const auto& kv : stages)
-      if (kv.second.IsMap()) r.stages.push_back(stage_of(kv.second, kv.first.as<std::string>()));
-  } else if (stages && stages.IsSequence()) {
-    for (const auto& s : stages)
-      if (s.IsMap()) r.stages.push_back(stage_of(s, ""));
+  const auto stages = root.find("stages");
+  if (stages != root.end() && stages->is_object()) {
+    for (const auto& [name, stage] : stages->items())
+      if (stage.is_object()) r.stages.push_back(stage_of(stage, name));
+  } else if (stages != root.end() && stages->is_array()) {
+    for (const auto& s : *stages)
+      if (s.is_object()) r.stages.push_back(stage_of(s, ""));
   }
   return r;
 }

@@ -2,8 +2,8 @@
 // Reading the statistics file yolotag-run writes with --stats-json:
 //   {"frames": N, "fps": F, "wall_s": W, "stages": {...}, ...}
 // "stages" may be an object keyed by stage name or an array of objects with a "stage" key;
-// fields a version of the runtime does not write read as NaN. (JSON is YAML, so yaml-cpp
-// parses it.)
+// fields a version of the runtime does not write (or writes as null) read as NaN. Parsed with
+// nlohmann-json (the common io library).
 
 #include <cstdint>
 #include <filesystem>

@@ -1,1 +1,2 @@
-yolotag_add_plugin(none filter SOURCES none_filter.cpp)
+# The `none` filter: poses pass unchanged.
+yolotag_add_plugin(none filter)

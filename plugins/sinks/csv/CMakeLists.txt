@@ -1,2 +1,2 @@
-yolotag_add_plugin(csv sink SOURCES csv_sink.cpp csv_rows.cpp)
-yolotag_add_plugin_test(test_csv_sink SOURCES test_csv_sink.cpp)
+# The `csv` sink: poses (and optionally detections and ground-truth corners) as CSV.
+yolotag_add_plugin(csv sink CORE_SOURCES src/csv_rows.cpp TESTS tests/test_csv_sink.cpp)

@@ -6,20 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "yolotag/common/input_error.hpp"
+
 namespace yolotag::eval {
 
-// A trajectory, detection or statistics file that cannot be used as it is.
-class InputError : public std::runtime_error {
- public:
-  // "est.csv:17: column 'x' is not a number: 'abc'"; line 0 leaves the line out.
-  InputError(const std::string& file, std::size_t line, const std::string& message);
-  const std::string& file() const { return file_; }
-  std::size_t line() const { return line_; }
-
- private:
-  std::string file_;
-  std::size_t line_;
-};
+// A trajectory, detection or statistics file that cannot be used as it is (the common io
+// library's error, so the CSV reader and the metrics report alike).
+using InputError = common::InputError;
 
 // Arguments that make no sense together (mismatched lengths, too few samples to align).
 class EvalError : public std::runtime_error {

@@ -1,10 +1,13 @@
 #pragma once
-// A minimal streaming JSON writer: objects, arrays, strings, numbers (NaN and infinities
-// become null, as JSON has no such numbers), booleans. Enough for our result files.
+// A streaming interface for building the result files (objects, arrays, strings, numbers,
+// booleans) on top of nlohmann-json (the common io library's Json): escaping and number
+// printing are the library's; NaN and infinities become null, as JSON has no such numbers.
 
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "yolotag/common/json.hpp"
 
 namespace yolotag::eval {
 
@@ -31,16 +34,15 @@ class JsonWriter {
   JsonWriter& field(const std::string& k, const T& v) { key(k); return value(v); }
   JsonWriter& field_numbers(const std::string& k, const std::vector<double>& v);
 
-  const std::string& str() const { return out_; }
-  static std::string escape(const std::string& s);
+  // The document, indented by `indent` spaces a level (0: one line).
+  std::string str() const;
 
  private:
-  void before_value();
-  void newline();
-  void close(char bracket);
-  std::string out_;
-  std::vector<bool> first_;  // per open container: no element written yet
-  bool after_key_ = false;
+  JsonWriter& put(common::Json v, bool open);
+  common::Json root_;
+  std::vector<common::Json*> open_;  // containers not yet closed, innermost last
+  std::string key_;
+  bool have_key_ = false;
   int indent_;
 };
 

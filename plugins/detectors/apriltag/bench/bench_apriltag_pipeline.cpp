@@ -24,8 +24,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "families.hpp"
-#include "tag_renderer.hpp"
+#include "yolotag/apriltag/families.hpp"
+#include "yolotag/apriltag/tag_renderer.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/runner.hpp"

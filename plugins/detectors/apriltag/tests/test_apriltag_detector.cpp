@@ -12,7 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "tag_renderer.hpp"
+#include "yolotag/apriltag/tag_renderer.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/testkit.hpp"

@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "yolotag/common/box.hpp"
+
 namespace yolotag::yolov8 {
 
 Letterbox letterbox_params(int w0, int h0, int width, int height) {
@@ -153,19 +155,13 @@ std::vector<Candidate> decode_ultralytics(const cv::Mat& output, int nc, int nkp
   return out;
 }
 
-float iou(const cv::Rect2f& a, const cv::Rect2f& b) {
-  const float inter = (a & b).area();
-  const float uni = a.area() + b.area() - inter;
-  return uni > 0.f ? inter / uni : 0.f;
-}
-
 std::vector<Candidate> nms(std::vector<Candidate> c, float iou_threshold, bool class_aware, std::size_t max_det) {
   std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   std::vector<Candidate> kept;
   for (const Candidate& x : c) {
     bool suppressed = false;
     for (const Candidate& k : kept)
-      if ((!class_aware || k.cls == x.cls) && iou(k.box, x.box) > iou_threshold) {
+      if ((!class_aware || k.cls == x.cls) && common::iou(k.box, x.box) > iou_threshold) {
         suppressed = true;
         break;
       }

@@ -47,8 +47,6 @@ std::vector<Candidate> decode_ultralytics(const cv::Mat& output, int nc, int nkp
 std::vector<Candidate> nms(std::vector<Candidate> candidates, float iou_threshold, bool class_aware,
                            std::size_t max_detections);
 
-float iou(const cv::Rect2f& a, const cv::Rect2f& b);
-
 // From network-input pixels (pixel-edge coordinates, as trained) to original-image pixels
 // (OpenCV convention: pixel centres at integers).
 void to_image(Candidate* c, const Letterbox& lb);

@@ -6,66 +6,30 @@
 
 #include <opencv2/imgproc.hpp>
 
-extern "C" {
-#include <apriltag/apriltag.h>
-#include <apriltag/tag16h5.h>
-#include <apriltag/tag25h9.h>
-#include <apriltag/tag36h11.h>
-#include <apriltag/tagStandard41h12.h>
-}
+#include "yolotag/apriltag/corner_convention.hpp"
+#include "yolotag/apriltag/families.hpp"
+#include "yolotag/common/box.hpp"
 
 namespace yolotag::yolov8 {
 
-namespace {
-
-struct FamilyEntry {
-  const char* name;
-  apriltag_family_t* (*create)();
-  void (*destroy)(apriltag_family_t*);
-};
-const FamilyEntry kFamilies[] = {
-    {"tag36h11", tag36h11_create, tag36h11_destroy},
-    {"tag25h9", tag25h9_create, tag25h9_destroy},
-    {"tag16h5", tag16h5_create, tag16h5_destroy},
-    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
-};
-
-double overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
-
-}  // namespace
-
 struct RegionDecoder::Impl {
-  const FamilyEntry* entry = nullptr;
-  apriltag_family_t* family = nullptr;
+  apriltag::FamilyPtr family;
   apriltag_detector_t* detector = nullptr;
   double min_margin = 0.0;
   ~Impl() {
+    // The detector holds a pointer to the family: destroy it first.
     if (detector) apriltag_detector_destroy(detector);
-    if (family) entry->destroy(family);
   }
 };
 
-const std::vector<std::string>& RegionDecoder::families() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> v;
-    for (const auto& f : kFamilies) v.emplace_back(f.name);
-    return v;
-  }();
-  return names;
-}
+// The shared table: every family the apriltag detector takes decodes here too.
+const std::vector<std::string>& RegionDecoder::families() { return apriltag::family_names(); }
 
 RegionDecoder::RegionDecoder(const std::string& family, int max_hamming, double min_decision_margin)
     : impl_(std::make_unique<Impl>()) {
-  for (const auto& f : kFamilies)
-    if (family == f.name) impl_->entry = &f;
-  if (!impl_->entry) throw std::invalid_argument("tag family '" + family + "' is not one libapriltag ships");
-  impl_->family = impl_->entry->create();
+  impl_->family = apriltag::create_family(family);  // throws std::invalid_argument naming the known ones
   impl_->detector = apriltag_detector_create();
-  apriltag_detector_add_family_bits(impl_->detector, impl_->family, max_hamming);
+  apriltag_detector_add_family_bits(impl_->detector, impl_->family.get(), max_hamming);
   // The crop is already at (or above) full resolution and small: no decimation, one thread.
   impl_->detector->quad_decimate = 1.0f;
   impl_->detector->quad_sigma = 0.0f;
@@ -106,18 +70,9 @@ std::optional<DecodedMarker> RegionDecoder::decode(const cv::Mat& grey, const cv
     m.id = det->id;
     m.hamming = det->hamming;
     m.decision_margin = det->decision_margin;
-    // libapriltag: p[0..3] = bottom-left, bottom-right, top-right, top-left of the upright tag,
-    // pixel centres at +0.5. Framework: TL, TR, BR, BL, centres at integers. In the upscaled
-    // patch a pixel-edge coordinate u maps back to u / up in the crop.
-    static constexpr int kLib[4] = {3, 2, 1, 0};
-    double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
-    for (int k = 0; k < 4; ++k) {
-      const double u = det->p[kLib[k]][0], v = det->p[kLib[k]][1];  // edge coordinates of the patch
-      m.corners[static_cast<std::size_t>(k)] = cv::Point2d(crop.x + u / up - 0.5, crop.y + v / up - 0.5);
-      x0 = std::min(x0, m.corners[k].x), x1 = std::max(x1, m.corners[k].x);
-      y0 = std::min(y0, m.corners[k].y), y1 = std::max(y1, m.corners[k].y);
-    }
-    const double ov = overlap(cv::Rect2d(x0, y0, x1 - x0, y1 - y0), box);
+    // The patch is the crop upscaled by `up`: the shared convention maps it back to the frame.
+    m.corners = apriltag::framework_corners(*det, up, cv::Point2d(crop.x, crop.y));
+    const double ov = common::iou(common::box_of(m.corners), box);
     if (ov > best_overlap) best_overlap = ov, best = m;
   }
   apriltag_detections_destroy(found);

@@ -10,11 +10,11 @@
 // measures the detector alone (one warm-up frame first); each frame goes through every detector
 // in turn, so a busy machine slows them alike.
 //
-// Scoring: a ground-truth marker counts when at least `min-visible` of its black square is in
-// view (default 1: fully visible) and its box is at least `min-side` px; markers seen less
-// are "don't care" (a detection of one is neither right nor wrong). A detection is right when
-// its box overlaps a counted marker's box by IoU >= 0.5 and has its id; a detection with
-// another id there, a second detection of a marker, or one on no marker is a false positive.
+// Scoring: the evaluation library's (yolotag_eval/detection_metrics.hpp, docs/evaluation.md),
+// the same as yolotag-eval's and yolotag-ab's, on the boxes around the corners clipped to the
+// image. A ground-truth marker counts when at least `min-visible` of its black square is in
+// view (default 1: fully visible) and its clipped box is at least `min-side` px; markers seen
+// less are "don't care" (a detection of one is neither right nor wrong).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,10 +25,15 @@
 #include <vector>
 
 #include "yolotag/detector.hpp"
+#include "tool_main.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/source.hpp"
+#include "yolotag/common/box.hpp"
+#include "yolotag/common/json.hpp"
+#include "yolotag/common/stats.hpp"
+#include "yolotag_eval/detection_metrics.hpp"
 
 namespace fs = std::filesystem;
 using namespace yolotag;
@@ -83,85 +88,31 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-cv::Rect2d box_of(const std::array<cv::Point2d, 4>& c) {
-  double x0 = c[0].x, y0 = c[0].y, x1 = x0, y1 = y0;
-  for (const auto& p : c) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  return cv::Rect2d(x0, y0, x1 - x0, y1 - y0);
-}
-
-double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area(), uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
-
 struct Score {
-  std::size_t gt = 0, tp = 0, fp = 0, fp_wrong_id = 0, any_id = 0, frames = 0, detections = 0;
-  std::vector<double> corner_err, ms;
+  std::size_t frames = 0;
+  std::vector<eval::MarkerObservation> detections, ground_truth;
+  std::vector<double> ms;
 };
 
-void score_frame(const Frame& f, const std::vector<Detection>& dets, const Options& o, Score* s) {
-  struct Gt {
-    const Detection* d;
-    cv::Rect2d box;
-    bool counted, matched = false, found_any = false;
-  };
-  std::vector<Gt> gts;
-  // Boxes clipped to the image (pixel edges at -0.5 and size - 0.5), as a detector reports them.
+eval::MarkerObservation observation(const Detection& d, std::int64_t frame) {
+  eval::MarkerObservation m;
+  m.frame = frame;
+  m.id = d.id;
+  m.confidence = d.confidence;
+  for (std::size_t k = 0; k < 4; ++k) m.corners[k] = Eigen::Vector2d(d.corners[k].x, d.corners[k].y);
+  return m;
+}
+
+// Collects one frame's ground truth (with the "don't care" rule) and detections.
+void add_frame(const Frame& f, std::int64_t index, const std::vector<Detection>& dets, const Options& o, Score* s) {
   const cv::Rect2d frame_box(-0.5, -0.5, f.image.cols, f.image.rows);
   for (const Detection& g : f.gt_markers) {
-    const cv::Rect2d b = box_of(g.corners) & frame_box;
-    const bool counted = g.confidence >= o.min_visible - 1e-9 && std::min(b.width, b.height) >= o.min_side;
-    gts.push_back({&g, b, counted});
-    if (counted) ++s->gt;
+    const cv::Rect2d b = common::box_of(g.corners) & frame_box;
+    eval::MarkerObservation m = observation(g, index);
+    m.counted = g.confidence >= o.min_visible - 1e-9 && std::min(b.width, b.height) >= o.min_side;
+    s->ground_truth.push_back(m);
   }
-  std::vector<const Detection*> order;
-  for (const Detection& d : dets) order.push_back(&d);
-  std::sort(order.begin(), order.end(), [](auto a, auto b) { return a->confidence > b->confidence; });
-  for (const Detection* d : order) {
-    ++s->detections;
-    Gt* best = nullptr;
-    double best_iou = 0.5;
-    for (Gt& g : gts) {
-      const double v = iou((d->box.area() > 0 ? d->box : box_of(d->corners)) & frame_box, g.box);
-      if (v >= best_iou) best_iou = v, best = &g;
-    }
-    if (!best) {
-      ++s->fp;
-      continue;
-    }
-    best->found_any = true;
-    if (!best->counted) continue;  // don't care
-    if (best->d->id != d->id) {
-      ++s->fp;
-      ++s->fp_wrong_id;
-      continue;
-    }
-    if (best->matched) {
-      ++s->fp;
-      continue;
-    }
-    best->matched = true;
-    ++s->tp;
-    double e = 0;
-    for (int k = 0; k < 4; ++k) e += std::hypot(d->corners[k].x - best->d->corners[k].x, d->corners[k].y - best->d->corners[k].y);
-    s->corner_err.push_back(e / 4);
-  }
-  for (const Gt& g : gts)
-    if (g.counted && g.found_any) ++s->any_id;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
-  return v[i];
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / v.size();
+  for (const Detection& d : dets) s->detections.push_back(observation(d, index));
 }
 
 int run(const Options& o) {
@@ -200,36 +151,50 @@ int run(const Options& o) {
     (void)dets.back()->detect(frames.front());  // warm-up
   }
   std::vector<Score> scores(dets.size());
-  for (const Frame& f : frames) {
+  for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+    const Frame& f = frames[fi];
     for (std::size_t i = 0; i < dets.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::vector<Detection> d = dets[i]->detect(f);
       const auto t1 = std::chrono::steady_clock::now();
       scores[i].ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       ++scores[i].frames;
-      score_frame(f, d, o, &scores[i]);
+      add_frame(f, static_cast<std::int64_t>(fi), d, o, &scores[i]);
     }
   }
   for (std::size_t i = 0; i < dets.size(); ++i) {
     dets[i]->close();
     const DetectorArg& da = o.detectors[i];
-    const Score& s = scores[i];
-    const double recall = s.gt ? static_cast<double>(s.tp) / s.gt : NAN;
-    const double prec = (s.tp + s.fp) ? static_cast<double>(s.tp) / (s.tp + s.fp) : NAN;
-    const double any = s.gt ? static_cast<double>(s.any_id) / s.gt : NAN;
-    std::printf("%-28s %6zu %6zu %7.4f %7.4f %8zu %8.4f %7.3f %7.3f %7.2f %7.2f\n", da.name.c_str(), s.frames, s.gt,
-                recall, prec, s.fp_wrong_id, any, mean(s.corner_err), percentile(s.corner_err, 0.95),
-                percentile(s.ms, 0.5), mean(s.ms));
+    const Score& sc = scores[i];
+    eval::DetectionScoreOptions so;
+    so.image_width = frames.front().image.cols;
+    so.image_height = frames.front().image.rows;
+    const eval::DetectionScore s = eval::score_detections(sc.detections, sc.ground_truth, so);
+    const double any = s.n_gt ? static_cast<double>(s.found_any_id) / s.n_gt : NAN;
+    const std::size_t fp = s.n_detections - s.not_scored - s.matched;
+    const double c_p95 = common::percentile(s.match_corner_mean_px, 0.95);
+    std::printf("%-28s %6zu %6zu %7.4f %7.4f %8zu %8.4f %7.3f %7.3f %7.2f %7.2f\n", da.name.c_str(), sc.frames, s.n_gt,
+                s.recall, s.precision, s.wrong_id, any, s.corner_mean_px, c_p95, common::percentile(sc.ms, 0.5),
+                common::mean(sc.ms));
     std::fflush(stdout);
     if (json.is_open()) {
-      char buf[1024];
-      std::snprintf(buf, sizeof buf,
-                    "{\"label\": \"%s\", \"detector\": \"%s\", \"frames\": %zu, \"gt\": %zu, \"tp\": %zu, \"fp\": %zu, "
-                    "\"fp_wrong_id\": %zu, \"recall\": %.5f, \"precision\": %.5f, \"recall_any_id\": %.5f, "
-                    "\"corner_err_px\": %.4f, \"corner_err_p95_px\": %.4f, \"ms_median\": %.3f, \"ms_mean\": %.3f}\n",
-                    o.label.c_str(), da.name.c_str(), s.frames, s.gt, s.tp, s.fp, s.fp_wrong_id, recall, prec, any,
-                    mean(s.corner_err), percentile(s.corner_err, 0.95), percentile(s.ms, 0.5), mean(s.ms));
-      json << buf;
+      common::Json row;
+      row["label"] = o.label;
+      row["detector"] = da.name;
+      row["frames"] = sc.frames;
+      row["gt"] = s.n_gt;
+      row["tp"] = s.matched;
+      row["fp"] = fp;
+      row["fp_wrong_id"] = s.wrong_id;
+      row["not_scored"] = s.not_scored;
+      row["recall"] = common::number_or_null(s.recall);
+      row["precision"] = common::number_or_null(s.precision);
+      row["recall_any_id"] = common::number_or_null(any);
+      row["corner_err_px"] = common::number_or_null(s.corner_mean_px);
+      row["corner_err_p95_px"] = common::number_or_null(c_p95);
+      row["ms_median"] = common::number_or_null(common::percentile(sc.ms, 0.5));
+      row["ms_mean"] = common::number_or_null(common::mean(sc.ms));
+      json << common::dump_json(row, 0) << "\n";  // one JSON object a line (bench_table.py reads them)
     }
   }
   return 0;
@@ -239,14 +204,5 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  try {
-    return run(o);
-  } catch (const ConfigError& e) {
-    for (const auto& issue : e.issues()) std::cerr << "yolov8-bench: " << issue.to_string() << "\n";
-    if (e.issues().empty()) std::cerr << "yolov8-bench: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "yolov8-bench: " << e.what() << "\n";
-    return 1;
-  }
+  return yolotag::tools::run_reporting_errors("yolov8-bench", [&] { return run(o); });
 }

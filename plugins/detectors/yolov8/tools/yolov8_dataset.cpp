@@ -22,10 +22,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "yolotag/detector.hpp"
+#include "tool_main.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/source.hpp"
+#include "yolotag/yolo_format/labels.hpp"
 
 namespace fs = std::filesystem;
 using namespace yolotag;
@@ -87,34 +89,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-
-// One label line, or "" when the marker is not a usable object.
-std::string label_line(const Detection& d, int cls, int w, int h, double min_side) {
-  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
-  for (const auto& c : d.corners) {
-    x0 = std::min(x0, c.x), x1 = std::max(x1, c.x);
-    y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
-  }
-  // Box of the corners clipped to the image (pixel edges at -0.5 and size - 0.5).
-  x0 = std::max(x0, -0.5), y0 = std::max(y0, -0.5), x1 = std::min(x1, w - 0.5), y1 = std::min(y1, h - 0.5);
-  if (x1 - x0 < min_side || y1 - y0 < min_side) return "";
-  // Normalised coordinates measure from the image's outer edge (-0.5), as YOLO tools do.
-  auto nx = [&](double x) { return (x + 0.5) / w; };
-  auto ny = [&](double y) { return (y + 0.5) / h; };
-  std::string s = std::to_string(cls) + " " + fmt(nx(0.5 * (x0 + x1))) + " " + fmt(ny(0.5 * (y0 + y1))) + " " +
-                  fmt((x1 - x0) / w) + " " + fmt((y1 - y0) / h);
-  for (const auto& c : d.corners) {
-    const bool inside = c.x >= -0.5 && c.y >= -0.5 && c.x <= w - 0.5 && c.y <= h - 0.5;
-    s += " " + fmt(nx(c.x)) + " " + fmt(ny(c.y)) + (inside ? " 2" : " 0");
-  }
-  return s;
-}
-
 int run(const Options& o) {
   PluginRegistry registry;
   registry.scan(PluginRegistry::search_path({}));
@@ -164,9 +138,10 @@ int run(const Options& o) {
     for (const Detection& d : markers) {
       const auto it = std::find(ids.begin(), ids.end(), d.id);
       if (it == ids.end()) continue;
-      const std::string line = label_line(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
-      if (line.empty()) continue;
-      text += line + "\n";
+      // The one label rule of the tree (the yolo_dataset sink's).
+      const auto line = yolo::pose_label(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
+      if (!line) continue;
+      text += *line + "\n";
       ++objects;
     }
     char name[64];
@@ -198,14 +173,5 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  try {
-    return run(o);
-  } catch (const ConfigError& e) {
-    for (const auto& issue : e.issues()) std::cerr << "yolov8-dataset: " << issue.to_string() << "\n";
-    if (e.issues().empty()) std::cerr << "yolov8-dataset: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "yolov8-dataset: " << e.what() << "\n";
-    return 1;
-  }
+  return yolotag::tools::run_reporting_errors("yolov8-dataset", [&] { return run(o); });
 }

@@ -11,18 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "yolotag/common/csv.hpp"
+#include "yolotag/common/input_error.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/testkit.hpp"
 
 namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  std::string cell;
-  while (std::getline(s, cell, ',')) out.push_back(cell);
-  return out;
-}
 
 std::string unescape(std::string s) {
   for (std::size_t i = 0; (i = s.find("\\n", i)) != std::string::npos;) s.replace(i, 2, "\n");
@@ -31,34 +25,42 @@ std::string unescape(std::string s) {
 
 }  // namespace
 
+int run(char** argv);
+
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::fprintf(stderr, "usage: refilter_csv IN.csv OUT.csv FILTER_YAML\n");
     return 2;
   }
-  std::ifstream in(argv[1]);
-  std::string header;
-  if (!std::getline(in, header) || header.rfind("frame,t,valid,x,y,z,yaw,qw,qx,qy,qz", 0) != 0) {
-    std::fprintf(stderr, "%s: not a csv sink pose file (header %s)\n", argv[1], header.c_str());
+  try {
+    return run(argv);
+  } catch (const yolotag::common::InputError& e) {
+    std::fprintf(stderr, "refilter_csv: %s\n", e.what());
     return 2;
   }
+}
+
+int run(char** argv) {
+  // The common CSV reader: columns by name, errors naming file:line.
+  const yolotag::common::CsvTable table(yolotag::common::read_text_file(argv[1]), argv[1]);
+  const auto col = table.require({"frame", "t", "valid", "x", "y", "z", "yaw", "qw", "qx", "qy", "qz"});
   std::vector<std::vector<std::string>> rows;
   std::vector<yolotag::PoseEstimate> raw;
-  for (std::string line; std::getline(in, line);) {
-    auto c = split(line);
-    if (c.size() < 13) continue;
+  for (const auto& row : table.rows()) {
     yolotag::PoseEstimate p;
-    p.t = std::stod(c[1]);
-    p.valid = c[2] == "1";
+    p.t = table.number(row, col[1]);
+    p.valid = row.fields[col[2]] == "1";
     if (p.valid) {
-      const Eigen::Quaterniond q(std::stod(c[7]), std::stod(c[8]), std::stod(c[9]), std::stod(c[10]));
+      const Eigen::Quaterniond q(table.number(row, col[7]), table.number(row, col[8]), table.number(row, col[9]),
+                                 table.number(row, col[10]));
       p.world_from_body.linear() = q.normalized().toRotationMatrix();
-      p.world_from_body.translation() = Eigen::Vector3d(std::stod(c[3]), std::stod(c[4]), std::stod(c[5]));
+      p.world_from_body.translation() =
+          Eigen::Vector3d(table.number(row, col[3]), table.number(row, col[4]), table.number(row, col[5]));
     } else {
       p.reason = "invalid in input";
     }
     raw.push_back(p);
-    rows.push_back(std::move(c));
+    rows.push_back(row.fields);
   }
   yolotag::testkit::PluginHarness h(unescape(argv[3]), yolotag::PluginKind::kFilter);
   const auto out = h.filter_all(raw);
@@ -67,7 +69,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream o(argv[2]);
-  o << header << "\n";
+  for (std::size_t k = 0; k < table.header().size(); ++k) o << (k ? "," : "") << table.header()[k];
+  o << "\n";
   char buf[64];
   for (std::size_t i = 0; i < rows.size(); ++i) {
     auto& c = rows[i];
@@ -77,7 +80,7 @@ int main(int argc, char** argv) {
       const double vals[] = {v.x, v.y, v.z, v.yaw, q.w(), q.x(), q.y(), q.z()};
       for (int k = 0; k < 8; ++k) {
         std::snprintf(buf, sizeof buf, k < 4 ? "%.6f" : "%.9f", vals[k]);
-        c[3 + static_cast<std::size_t>(k)] = buf;
+        c[col[3 + static_cast<std::size_t>(k)]] = buf;
       }
     }
     for (std::size_t k = 0; k < c.size(); ++k) o << (k ? "," : "") << c[k];

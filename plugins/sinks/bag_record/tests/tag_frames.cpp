@@ -1,13 +1,16 @@
 #include "tag_frames.hpp"
 
-#include <cstdlib>
-#include <memory>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
-#include <apriltag/apriltag.h>
-#include <apriltag/tag36h11.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "yolotag/apriltag/tag_image.hpp"
+#include "yolotag/pipeline_config.hpp"
+#include "yolotag/plugin_registry.hpp"
+#include "yolotag/runner.hpp"
 
 namespace yolotag::bag::testing {
 
@@ -16,18 +19,11 @@ namespace {
 // The tag's image with its white border, scaled by `s` with hard pixel edges; `*lo`, `*hi`:
 // the black square's outer edges in cells.
 cv::Mat tag_image(int id, int s, int* lo, int* hi) {
-  std::unique_ptr<apriltag_family_t, void (*)(apriltag_family_t*)> family(tag36h11_create(), tag36h11_destroy);
-  image_u8_t* im = apriltag_to_image(family.get(), id);
-  cv::Mat small(im->height, im->width, CV_8UC1);
-  for (int r = 0; r < im->height; ++r)
-    for (int c = 0; c < im->width; ++c) small.at<uint8_t>(r, c) = im->buf[r * im->stride + c];
-  // image_u8_destroy is not exported by Debian's libapriltag.so; it frees exactly these two.
-  free(im->buf);
-  free(im);
-  *lo = (family->total_width - family->width_at_border) / 2;
-  *hi = *lo + family->width_at_border;
+  const apriltag::TagImage tag = apriltag::family_tag_image("tag36h11", id);
+  *lo = tag.border_start;
+  *hi = *lo + tag.width_at_border;
   cv::Mat big;
-  cv::resize(small, big, cv::Size(), s, s, cv::INTER_NEAREST);
+  cv::resize(tag.cells, big, cv::Size(), s, s, cv::INTER_NEAREST);
   return big;
 }
 
@@ -63,6 +59,20 @@ cv::Mat render_tags(const CameraModel& camera, const LandmarkMap& map,
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   return bgr;
+}
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunStats run_pipeline_yaml(const std::string& yaml, const std::string& name, const std::filesystem::path& dir) {
+  PluginRegistry registry;
+  registry.scan(PluginRegistry::search_path({}));
+  const PipelineConfig config = load_pipeline_text(yaml, name, dir, {}, registry);
+  return run_pipeline(config, RunOptions{});
 }
 
 }  // namespace yolotag::bag::testing

@@ -7,8 +7,12 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include <filesystem>
+#include <string>
+
 #include "yolotag/camera_model.hpp"
 #include "yolotag/landmark_map.hpp"
+#include "yolotag/run_stats.hpp"
 
 namespace yolotag::bag::testing {
 
@@ -16,5 +20,12 @@ namespace yolotag::bag::testing {
 // frame), ignoring distortion.
 cv::Mat render_tags(const CameraModel& camera, const LandmarkMap& map,
                     const Eigen::Isometry3d& world_from_camera);
+
+// The whole file as text ("" when it cannot be read).
+std::string slurp(const std::filesystem::path& file);
+
+// Runs a pipeline given as YAML text (relative paths against `dir`) with the plugins the
+// runtime finds, as yolotag-run would.
+RunStats run_pipeline_yaml(const std::string& yaml, const std::string& name, const std::filesystem::path& dir);
 
 }  // namespace yolotag::bag::testing

@@ -11,7 +11,7 @@
 #include "yolotag/errors.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/testkit.hpp"
-#include "yolotag_ros/convert.hpp"
+#include "yolotag/ros1/convert.hpp"
 
 using namespace yolotag;
 using yolotag::ros1::testing::ChildProcess;

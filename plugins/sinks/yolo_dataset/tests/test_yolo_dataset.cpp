@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "yolo_labels.hpp"
+#include "yolotag/yolo_format/labels.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/testkit.hpp"

@@ -1,7 +1,7 @@
 #pragma once
-// Bit patterns of fiducial markers, taken from libapriltag's own tag families and rendered
-// exactly as the library renders the family's image of a tag (apriltag_to_image), so that
-// libapriltag decodes our markers with the corner order the framework documents.
+// Bit patterns of fiducial markers: the shared apriltag library's tag images (libapriltag's
+// own apriltag_to_image), so that libapriltag decodes our markers with the corner order the
+// framework documents.
 
 #include <cstdint>
 #include <string>
@@ -22,8 +22,8 @@ struct TagPattern {
   int border_start() const { return (total_width - width_at_border) / 2; }
 };
 
-// Families libapriltag provides that have a square black border: tag16h5, tag25h9, tag36h10,
-// tag36h11, tagStandard41h12, tagStandard52h13.
+// The families of the shared table with a square black border (the ones a map's `size`
+// describes): tag16h5, tag25h9, tag36h10, tag36h11, tagStandard41h12, tagStandard52h13.
 const std::vector<std::string>& supported_families();
 bool is_supported_family(const std::string& family);
 

@@ -1,0 +1,68 @@
+// The family table and tag images every user of libapriltag in the tree shares.
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "yolotag/apriltag/corner_convention.hpp"
+#include "yolotag/apriltag/families.hpp"
+#include "yolotag/apriltag/tag_image.hpp"
+
+using namespace yolotag::apriltag;
+
+TEST(Families, EveryListedFamilyCreatesAndSquareBorderIsASubset) {
+  EXPECT_EQ(family_names().size(), 9u);
+  for (const std::string& name : family_names()) {
+    FamilyPtr f = create_family(name);
+    ASSERT_NE(f, nullptr) << name;
+    EXPECT_GT(f->ncodes, 0u) << name;
+  }
+  for (const std::string& name : square_border_family_names()) {
+    EXPECT_TRUE(has_square_border(name));
+    EXPECT_NE(std::find(family_names().begin(), family_names().end(), name), family_names().end());
+  }
+  EXPECT_EQ(square_border_family_names().size(), 6u);
+  EXPECT_FALSE(has_square_border("tagCircle21h7"));
+  EXPECT_FALSE(has_square_border("tag99h99"));
+}
+
+TEST(Families, UnknownNameListsTheKnownOnes) {
+  try {
+    create_family("tag36h12");
+    FAIL() << "unknown family accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tag36h11"), std::string::npos);
+  }
+}
+
+TEST(TagImage, SquareBorderFamiliesHaveTheirBlackSquareWhereTheImageSaysSo) {
+  for (const std::string& name : square_border_family_names()) {
+    const TagImage t = family_tag_image(name, 0);
+    ASSERT_EQ(t.cells.rows, t.total_width) << name;
+    const int b = t.border_start, w = t.width_at_border;
+    // The border ring of the black square: black for normal, white for reversed borders.
+    const int expect = t.reversed_border ? 255 : 0;
+    for (int k = 0; k < w; ++k) {
+      EXPECT_EQ(t.cells.at<unsigned char>(b, b + k), expect) << name;
+      EXPECT_EQ(t.cells.at<unsigned char>(b + w - 1, b + k), expect) << name;
+    }
+  }
+  EXPECT_THROW(family_tag_image("tag36h11", family_size("tag36h11")), std::invalid_argument);
+  EXPECT_THROW(family_tag_image("tag36h11", -1), std::invalid_argument);
+}
+
+TEST(CornerConvention, FrameworkOrderPixelCentresAndCropMapping) {
+  apriltag_detection_t det{};
+  // libapriltag: BL, BR, TR, TL, pixel centres at +0.5.
+  const double p[4][2] = {{10.5, 20.5}, {30.5, 20.5}, {30.5, 0.5}, {10.5, 0.5}};
+  for (int i = 0; i < 4; ++i) det.p[i][0] = p[i][0], det.p[i][1] = p[i][1];
+  const auto c = framework_corners(det);
+  EXPECT_EQ(c[0], cv::Point2d(10, 0));   // TL
+  EXPECT_EQ(c[1], cv::Point2d(30, 0));   // TR
+  EXPECT_EQ(c[2], cv::Point2d(30, 20));  // BR
+  EXPECT_EQ(c[3], cv::Point2d(10, 20));  // BL
+  const auto s = framework_corners(det, 2.0, cv::Point2d(100, 50));
+  EXPECT_DOUBLE_EQ(s[0].x, 100 + 10.5 / 2 - 0.5);
+  EXPECT_DOUBLE_EQ(s[0].y, 50 + 0.5 / 2 - 0.5);
+}

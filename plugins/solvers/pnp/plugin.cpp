@@ -1,0 +1,45 @@
+// The `epnp` and `ippe` solvers: one library, two plugins, both the shared PnP machinery
+// (plugins/shared/pnp) with their own PnP method. See README.md.
+
+#include <memory>
+
+#include "yolotag/plugin.hpp"
+#include "yolotag/pnp/pnp_solver.hpp"
+#include "yolotag/solver.hpp"
+
+namespace yolotag::pnp {
+namespace {
+
+// `planar` picks the parameter defaults of a method that assumes coplanar markers.
+template <Method kMethod, bool kPlanar>
+class MethodSolver final : public Solver {
+ public:
+  static ParamSchema schema() {
+    ParamSchema s;
+    add_common_params(s, kPlanar);
+    return s;
+  }
+  void configure(const Params& params, const StageContext& context) override {
+    core_ = std::make_unique<PnpSolver>(read_options(params, kMethod), context);
+  }
+  PoseEstimate solve(const Frame& frame, const std::vector<Detection>& detections) override {
+    return core_->solve(frame.t, detections);
+  }
+
+ private:
+  std::unique_ptr<PnpSolver> core_;
+};
+
+using EpnpSolver = MethodSolver<Method::kEpnp, /*planar=*/false>;
+using IppeSolver = MethodSolver<Method::kIppe, /*planar=*/true>;
+
+}  // namespace
+}  // namespace yolotag::pnp
+
+YOLOTAG_PLUGINS(
+    YOLOTAG_DESCRIBE(yolotag::pnp::EpnpSolver, "epnp", yolotag::PluginKind::kSolver, "1.0.0",
+                     "one EPnP solve over all map markers' corners (+ LM, consensus, gating, covariance)",
+                     yolotag::kNeedsCamera | yolotag::kNeedsMap),
+    YOLOTAG_DESCRIBE(yolotag::pnp::IppeSolver, "ippe", yolotag::PluginKind::kSolver, "1.0.0",
+                     "one IPPE solve over all coplanar map markers' corners, ambiguity resolved (+ LM, consensus, gating, covariance)",
+                     yolotag::kNeedsCamera | yolotag::kNeedsMap))

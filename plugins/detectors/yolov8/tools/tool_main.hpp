@@ -1,7 +1,9 @@
 #pragma once
-// How the yolov8 tools end: exit 2 with every configuration issue (file:line: key: rule), exit
-// 1 with any other error, each line prefixed by the tool's name.
+// What the yolov8 tools share at their edges: how a bad command line ends (exit 2 with the
+// usage), how options take their value, and how a run ends (exit 2 with every configuration
+// issue, file:line: key: rule; exit 1 with any other error), each line prefixed by the tool.
 
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -9,6 +11,17 @@
 #include "yolotag/errors.hpp"
 
 namespace yolotag::tools {
+
+[[noreturn]] inline void usage_exit(const char* tool, const std::string& why, const char* usage) {
+  std::cerr << tool << ": " << why << "\n" << usage;
+  std::exit(2);
+}
+
+// The value of option argv[*i] (advancing *i), or the usage when there is none.
+inline std::string option_value(int argc, char** argv, int* i, void (*usage)(const std::string&)) {
+  if (*i + 1 >= argc) usage(std::string(argv[*i]) + " needs a value");
+  return argv[++*i];
+}
 
 template <class Fn>
 int run_reporting_errors(const char* tool, Fn&& fn) {

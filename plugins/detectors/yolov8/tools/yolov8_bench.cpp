@@ -54,20 +54,16 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "yolov8-bench: " << why << "\n"
-            << "usage: yolov8-bench PIPELINE.yaml [--set k=v ...] [--frames N] [--min-visible F] [--min-side PX]\n"
-            << "       [--json FILE] [--label TEXT] --detector NAME='{plugin: ..., ...}' [--detector ...]\n";
-  std::exit(2);
+  tools::usage_exit("yolov8-bench", why,
+                    "usage: yolov8-bench PIPELINE.yaml [--set k=v ...] [--frames N] [--min-visible F] [--min-side PX]\n"
+                    "       [--json FILE] [--label TEXT] --detector NAME='{plugin: ..., ...}' [--detector ...]\n");
 }
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
+    auto val = [&] { return tools::option_value(argc, argv, &i, usage); };
     if (a == "--set") o.overrides.push_back(Override::parse(val()));
     else if (a == "--frames") o.frames = std::stoul(val());
     else if (a == "--min-visible") o.min_visible = std::stod(val());

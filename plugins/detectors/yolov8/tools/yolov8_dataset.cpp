@@ -45,21 +45,17 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "yolov8-dataset: " << why << "\n"
-            << "usage: yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N] [--max N]\n"
-            << "       [--labels gt|detector] [--min-visible F] [--min-side PX] [--ids 1,2,..] [--jpeg-quality Q]\n"
-            << "       [--set key.path=value ...]\n";
-  std::exit(2);
+  tools::usage_exit("yolov8-dataset", why,
+                    "usage: yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N] [--max N]\n"
+                    "       [--labels gt|detector] [--min-visible F] [--min-side PX] [--ids 1,2,..] [--jpeg-quality Q]\n"
+                    "       [--set key.path=value ...]\n");
 }
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
+    auto val = [&] { return tools::option_value(argc, argv, &i, usage); };
     try {
       if (a == "--out") o.out = val();
       else if (a == "--split") o.split = val();

@@ -21,11 +21,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "yolotag/make_stage.hpp"
 #include "yolotag/detector.hpp"
+#include "tool_main.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/source.hpp"
+#include "yolotag/yolo_format/labels.hpp"
 
 namespace fs = std::filesystem;
 using namespace yolotag;
@@ -43,21 +46,17 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "yolov8-dataset: " << why << "\n"
-            << "usage: yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N] [--max N]\n"
-            << "       [--labels gt|detector] [--min-visible F] [--min-side PX] [--ids 1,2,..] [--jpeg-quality Q]\n"
-            << "       [--set key.path=value ...]\n";
-  std::exit(2);
+  tools::usage_exit("yolov8-dataset", why,
+                    "usage: yolov8-dataset PIPELINE.yaml --out DIR [--split train] [--prefix NAME] [--every N] [--max N]\n"
+                    "       [--labels gt|detector] [--min-visible F] [--min-side PX] [--ids 1,2,..] [--jpeg-quality Q]\n"
+                    "       [--set key.path=value ...]\n");
 }
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
+    auto val = [&] { return tools::option_value(argc, argv, &i, usage); };
     try {
       if (a == "--out") o.out = val();
       else if (a == "--split") o.split = val();
@@ -87,34 +86,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-
-// One label line, or "" when the marker is not a usable object.
-std::string label_line(const Detection& d, int cls, int w, int h, double min_side) {
-  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
-  for (const auto& c : d.corners) {
-    x0 = std::min(x0, c.x), x1 = std::max(x1, c.x);
-    y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
-  }
-  // Box of the corners clipped to the image (pixel edges at -0.5 and size - 0.5).
-  x0 = std::max(x0, -0.5), y0 = std::max(y0, -0.5), x1 = std::min(x1, w - 0.5), y1 = std::min(y1, h - 0.5);
-  if (x1 - x0 < min_side || y1 - y0 < min_side) return "";
-  // Normalised coordinates measure from the image's outer edge (-0.5), as YOLO tools do.
-  auto nx = [&](double x) { return (x + 0.5) / w; };
-  auto ny = [&](double y) { return (y + 0.5) / h; };
-  std::string s = std::to_string(cls) + " " + fmt(nx(0.5 * (x0 + x1))) + " " + fmt(ny(0.5 * (y0 + y1))) + " " +
-                  fmt((x1 - x0) / w) + " " + fmt((y1 - y0) / h);
-  for (const auto& c : d.corners) {
-    const bool inside = c.x >= -0.5 && c.y >= -0.5 && c.x <= w - 0.5 && c.y <= h - 0.5;
-    s += " " + fmt(nx(c.x)) + " " + fmt(ny(c.y)) + (inside ? " 2" : " 0");
-  }
-  return s;
-}
-
 int run(const Options& o) {
   PluginRegistry registry;
   registry.scan(PluginRegistry::search_path({}));
@@ -128,22 +99,12 @@ int run(const Options& o) {
   std::sort(ids.begin(), ids.end());
   if (ids.empty()) usage("no class ids: give --ids or a map in the pipeline");
 
-  auto context = [&](const std::string& stage) {
-    StageContext c;
-    c.stage = stage;
-    c.camera = cfg.camera;
-    c.map = cfg.map;
-    c.body_from_camera = cfg.camera_mount.body_from_camera();
-    c.pipeline_dir = cfg.file.parent_path();
-    return c;
-  };
+  // The source first: its own calibration, if any, is the detector's camera.
+  StageEnvironment env = environment_of(cfg);
+  StagePtr<Source> source = make_stage<Source>(cfg.source, env);
+  if (auto camera = source->camera_model()) env.camera = std::move(camera);
   StagePtr<Detector> detector;
-  if (o.labels == "detector") {
-    detector = cfg.detector->library->create_as<Detector>();
-    detector->configure(cfg.detector->params, context("detector"));
-  }
-  StagePtr<Source> source = cfg.source.library->create_as<Source>();
-  source->configure(cfg.source.params, context("source"));
+  if (o.labels == "detector") detector = make_stage<Detector>(*cfg.detector, env);
 
   const fs::path img_dir = o.out / "images" / o.split, lab_dir = o.out / "labels" / o.split;
   fs::create_directories(img_dir);
@@ -164,9 +125,10 @@ int run(const Options& o) {
     for (const Detection& d : markers) {
       const auto it = std::find(ids.begin(), ids.end(), d.id);
       if (it == ids.end()) continue;
-      const std::string line = label_line(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
-      if (line.empty()) continue;
-      text += line + "\n";
+      // The one label rule of the tree (the yolo_dataset sink's).
+      const auto line = yolo::pose_label(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
+      if (!line) continue;
+      text += *line + "\n";
       ++objects;
     }
     char name[64];
@@ -198,14 +160,5 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
-  try {
-    return run(o);
-  } catch (const ConfigError& e) {
-    for (const auto& issue : e.issues()) std::cerr << "yolov8-dataset: " << issue.to_string() << "\n";
-    if (e.issues().empty()) std::cerr << "yolov8-dataset: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "yolov8-dataset: " << e.what() << "\n";
-    return 1;
-  }
+  return yolotag::tools::run_reporting_errors("yolov8-dataset", [&] { return run(o); });
 }

@@ -18,5 +18,5 @@ endif()
 
 # Fits the noise parameters to one recorded run (record_path) and prints a filter YAML block.
 add_executable(kalman_tune tools/kalman_tune.cpp)
-target_link_libraries(kalman_tune PRIVATE yolotag_kalman_core)
+target_link_libraries(kalman_tune PRIVATE yolotag_kalman_core yolotag_eval)
 target_compile_options(kalman_tune PRIVATE -Wall -Wextra)

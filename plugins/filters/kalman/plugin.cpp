@@ -56,8 +56,9 @@ class KalmanStage final : public Filter {
         .describe("Mahalanobis gate on the innovation (chi-square, 4 dof; 18.47 = 0.1 % false "
                   "rejections); 0 disables. A gated pose is output as the prediction, valid, "
                   "reason 'gated (...)'");
-    s.add_int("max_gated", 15).range(1, 1000000)
-        .describe("after this many consecutive gated poses the next one restarts the filter");
+    s.add_int("max_gated", 3).range(1, 1000000)
+        .describe("after this many consecutive gated poses the next one re-anchors the filter "
+                  "(position from the pose, velocity kept)");
     s.add_double("max_gap_s", 0.5).range(1e-6, 1e6)
         .describe("a longer interval between poses restarts the filter on the next pose");
     s.add_double("init_velocity_sigma", 1.0).range(1e-9, 1e6)

@@ -79,7 +79,7 @@ Matrix4 KalmanFilter::position_covariance(const Eigen::MatrixXd& p) const {
   return m;
 }
 
-Step KalmanFilter::start(const Measurement& m) {
+Step KalmanFilter::start(const Measurement& m, const Step* keep_derivatives) {
   const int n = options_.order();
   Step s;
   s.kind = StepKind::kStart;
@@ -91,6 +91,9 @@ Step KalmanFilter::start(const Measurement& m) {
     for (int b = 0; b < kAxes; ++b) s.p(a * n, b * n) = m.r(a, b);
     s.p(a * n + 1, a * n + 1) = options_.init_velocity_sigma * options_.init_velocity_sigma;
     if (n == 3) s.p(a * n + 2, a * n + 2) = options_.init_acceleration_sigma * options_.init_acceleration_sigma;
+    if (keep_derivatives) {
+      for (int d = 1; d < n; ++d) s.x(a * n + d) = keep_derivatives->x(a * n + d);
+    }
   }
   // A start has no predecessor: the smoother treats it as the first step of a segment.
   s.x_pred = s.x;
@@ -104,7 +107,13 @@ const Step& KalmanFilter::push(const Measurement& m) {
     throw std::invalid_argument("measurement time " + std::to_string(m.t) + " s is before the last one, " +
                                 std::to_string(last_.t) + " s");
   }
-  if (!started_ || m.t - last_.t > options_.max_gap_s || gated_run_ >= options_.max_consecutive_gated) {
+  if (started_ && gated_run_ >= options_.max_consecutive_gated && m.t - last_.t <= options_.max_gap_s) {
+    const Step previous = last_;
+    last_ = start(m, &previous);  // re-anchor: the velocity survives
+    gated_run_ = 0;
+    return last_;
+  }
+  if (!started_ || m.t - last_.t > options_.max_gap_s) {
     last_ = start(m);
     started_ = true;
     gated_run_ = 0;

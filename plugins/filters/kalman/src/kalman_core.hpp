@@ -33,9 +33,13 @@ struct Options {
   std::array<double, kAxes> process_sigma{{0.5, 0.5, 0.5, 0.5}};
   // Chi-square threshold on the normalised innovation squared (4 dof); <= 0 disables gating.
   double gate_chi2 = 18.47;  // P(chi2_4 > 18.47) = 0.001
-  // After this many consecutive gated measurements the filter accepts the next one as a new
-  // start: a real jump (a wrong start, a marker map change) must not be gated forever.
-  int max_consecutive_gated = 15;
+  // After this many consecutive gated measurements the next one re-anchors the filter: the
+  // position restarts at the measurement, the velocity (and acceleration) estimates are kept with
+  // their variance reset to the start prior. A run of gated poses is either a jump (a wrong
+  // start, a changed map) or a manoeuvre the model did not expect (the rectangular eight's
+  // corners with a low process noise); in both the measurements are right, and coasting on the
+  // prediction for long costs more than an outlier (15 frames coasted at a corner: 30 cm).
+  int max_consecutive_gated = 3;
   double max_gap_s = 0.5;  // a longer interval between accepted poses restarts the filter
   // Prior standard deviations of the derivatives at a (re)start (position: the measurement's).
   double init_velocity_sigma = 1.0;       // m/s and rad/s
@@ -88,7 +92,7 @@ class KalmanFilter {
   Eigen::MatrixXd process_noise(double dt) const;
 
  private:
-  Step start(const Measurement& m);
+  Step start(const Measurement& m, const Step* keep_derivatives = nullptr);
 
   Options options_;
   bool started_ = false;

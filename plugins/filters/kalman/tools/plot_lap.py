@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """One lap, z against time: ground truth, raw EPnP, the causal Butterworth and the causal Kalman
-(and the RTS smoother), from a yolotag-ab output folder (docs/filters.md).
+(and the RTS smoother, and the causal Kalman with z free to move), from a yolotag-ab output folder (docs/filters.md).
 
     /usr/bin/python3 plugins/filters/kalman/tools/plot_lap.py out/ab_kalman/spiral_eight 1 docs/filters_lap_z.png
 """
@@ -28,6 +28,7 @@ def main():
     folder, seed, out = sys.argv[1], sys.argv[2], sys.argv[3]
     runs = [("apriltag_none", "raw EPnP", "0.6", 0.8),
             ("apriltag_butterworth", "Butterworth causal (order 2, 5 Hz)", "tab:orange", 1.2),
+            ("apriltag_kalman_zfree", "Kalman causal, process_z = process_xy", "tab:purple", 1.0),
             ("apriltag_kalman", "Kalman causal (tuned, gated)", "tab:blue", 1.4),
             ("apriltag_kalman_smoother", "Kalman RTS smoother (offline)", "tab:green", 1.0)]
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True,

@@ -4,6 +4,7 @@
 // itself is src/kalman_core.* (shared with the tests and tools/kalman_tune).
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>

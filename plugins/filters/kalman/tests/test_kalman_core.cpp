@@ -243,25 +243,34 @@ TEST(KalmanCore, GatingRejectsInjectedOutliers) {
   EXPECT_LT(err_gated, 0.25 * err_plain) << "the outliers pulled the gated filter";
 }
 
-TEST(KalmanCore, ConsecutiveGatedPosesRestartAtMaxGated) {
+TEST(KalmanCore, ConsecutiveGatedPosesReanchorKeepingTheVelocity) {
   Options o;
   o.max_consecutive_gated = 5;
   KalmanFilter f(o);
   Measurement m;
   m.r = some_r();
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < 60; ++i) {
     m.t = i / 30.0;
+    m.z(0) = 0.3 * m.t;
     f.push(m);
   }
-  m.z(0) = 2.0;  // the world moved by 2 m (a wrong start, a changed map)
-  for (int i = 30; i < 35; ++i) {
+  const double v = f.last().x(1);
+  EXPECT_NEAR(v, 0.3, 0.02);
+  for (int i = 60; i < 65; ++i) {  // the world moved by 2 m (a wrong start, a changed map)
     m.t = i / 30.0;
+    m.z(0) = 2.0 + 0.3 * m.t;
     EXPECT_EQ(f.push(m).kind, StepKind::kGated) << i;
   }
-  m.t = 35 / 30.0;
+  m.t = 65 / 30.0;
+  m.z(0) = 2.0 + 0.3 * m.t;
   const Step& s = f.push(m);
   EXPECT_EQ(s.kind, StepKind::kStart);
-  EXPECT_DOUBLE_EQ(f.positions(s.x)(0), 2.0);
+  EXPECT_DOUBLE_EQ(f.positions(s.x)(0), m.z(0));
+  EXPECT_NEAR(s.x(1), v, 1e-3) << "a re-anchor keeps the velocity estimate";
+  EXPECT_DOUBLE_EQ(s.p(1, 1), o.init_velocity_sigma * o.init_velocity_sigma);
+  m.t += 1.0 / 30.0;
+  m.z(0) = 2.0 + 0.3 * m.t;
+  EXPECT_EQ(f.push(m).kind, StepKind::kUpdate);
 }
 
 TEST(KalmanCore, YawAcrossPiIsContinuous) {

@@ -15,7 +15,8 @@
 // clipped, no gating while fitting). Clipping looks attractive against outliers but lets the fit
 // buy a low process noise by "gating" real manoeuvres: fitted jointly on seed 0 of both eights
 // with the clip at 18.47 it gated the rectangular eight's corners (163 poses) and reached 4.9 cm
-// ATE there, against 0.4 cm unclipped.
+// ATE there, against 0.4 cm unclipped (measured with 15 gated poses before a restart, the
+// first design; the re-anchor after 3 came later).
 //
 // Parameters fitted (in log space, Nelder-Mead): process_xy, process_z, process_yaw_deg and,
 // when the record carries the solver's covariances, covariance_scale; without covariances

@@ -387,7 +387,7 @@ TEST(KalmanCore, RecordRoundTrips) {
   r.z = Vector4(0.1, -0.2, 1.3, 3.1);
   r.has_cov = true;
   r.cov = some_r();
-  const std::string path = "kalman_record_test.csv";
+  const std::string path = std::string(YOLOTAG_BINARY_DIR) + "/kalman_record_test.csv";
   {
     std::ofstream o(path);
     o << record_header() << "\n" << record_line(r) << "\n";

@@ -85,7 +85,9 @@ TEST(KalmanPlugin, CausalContractAndOwnCovariance) {
     ASSERT_TRUE(out[i].valid);
     ASSERT_TRUE(out[i].covariance.has_value());
     // The output's position variance is below the measurement's once the filter has history.
-    if (i > 30) EXPECT_LT((*out[i].covariance)(2, 2), (*in[i].covariance)(2, 2)) << i;
+    if (i > 30) {
+      EXPECT_LT((*out[i].covariance)(2, 2), (*in[i].covariance)(2, 2)) << i;
+    }
     // Roll and pitch pass through.
     EXPECT_TRUE(out[i].world_from_body.linear().col(2).isApprox(in[i].world_from_body.linear().col(2), 1e-3));
   }

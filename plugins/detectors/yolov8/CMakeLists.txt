@@ -11,7 +11,8 @@ yolotag_add_plugin(yolov8 detector
 # yolov8-dataset: YOLO pose data sets from any pipeline's source (sim ground truth) or
 # detector (auto-labelling of real footage).
 add_executable(yolov8-dataset tools/yolov8_dataset.cpp)
-target_link_libraries(yolov8-dataset PRIVATE yolotag yolotag_yolo_format opencv_imgcodecs)
+target_link_libraries(yolov8-dataset PRIVATE yolotag)
+add_dependencies(yolov8-dataset yolotag_sink_yolo_dataset)
 yolotag_target_defaults(yolov8-dataset)
 set_target_properties(yolov8-dataset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

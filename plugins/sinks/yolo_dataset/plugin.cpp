@@ -27,7 +27,7 @@ class YoloDatasetSink final : public Sink {
  public:
   static ParamSchema schema() {
     ParamSchema s;
-    s.add_path("path").describe("dataset folder: images/{train,val,test}, labels/{train,val,test}, dataset.yaml");
+    s.add_path("path").describe("dataset folder: images/{train,val,test}, labels/{train,val,test}, data.yaml");
     s.add_int_list("class_ids", {1, 2, 3, 4, 5, 6, 7, 8}).describe(
         "marker id of each class, in class order (class k = class_ids[k]); other ids are not labelled");
     s.add_enum("labels", {"ground_truth", "detections"}, "ground_truth")
@@ -43,6 +43,8 @@ class YoloDatasetSink final : public Sink {
     s.add_enum("image_format", {"jpg", "png"}, "jpg").describe("image file format");
     s.add_int("jpeg_quality", 95).range(1, 100).describe("quality of jpg images");
     s.add_string("prefix", "frame_").describe("file name prefix (different prefixes let runs share a folder)");
+    s.add_double("min_side", 4.0).range(0, 10000).describe(
+        "leave out markers whose box, clipped to the image, is narrower or lower than this (px)");
     s.add_bool("skip_empty", false).describe("leave out frames without any label (default: keep as background)");
     return s;
   }
@@ -71,6 +73,7 @@ class YoloDatasetSink final : public Sink {
     jpeg_quality_ = static_cast<int>(p.get_int("jpeg_quality"));
     prefix_ = p.get_string("prefix");
     skip_empty_ = p.get_bool("skip_empty");
+    min_side_ = p.get_double("min_side");
     if (prefix_.find('/') != std::string::npos) throw ConfigError("prefix", "must not contain '/'");
 
     std::error_code ec;
@@ -97,7 +100,7 @@ class YoloDatasetSink final : public Sink {
         continue;
       }
       if (d.confidence < min_confidence_) continue;
-      if (const auto line = yolo::pose_label(d, cls->second, w, h)) {
+      if (const auto line = yolo::pose_label(d, cls->second, w, h, min_side_)) {
         text += *line + "\n";
         ++labels_;
       }
@@ -131,10 +134,10 @@ class YoloDatasetSink final : public Sink {
       << "flip_idx: [1, 0, 3, 2]\n"
       << "names:\n";
     for (std::size_t k = 0; k < ids_.size(); ++k) y << "  " << k << ": marker_" << ids_[k] << "\n";
-    y << "marker_ids: [";
+    y << "ids: [";
     for (std::size_t k = 0; k < ids_.size(); ++k) y << (k ? ", " : "") << ids_[k];
     y << "]\n";
-    const fs::path yaml = root_ / "dataset.yaml";
+    const fs::path yaml = root_ / "data.yaml";
     std::ofstream out(yaml, std::ios::trunc);
     out << y.str();
     out.close();
@@ -151,6 +154,7 @@ class YoloDatasetSink final : public Sink {
  private:
   StageContext ctx_;
   fs::path root_;
+  double min_side_ = 4.0;
   std::map<int, int> class_of_;
   std::vector<std::int64_t> ids_;
   bool from_detections_ = false;

@@ -19,16 +19,14 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "yolotag/make_stage.hpp"
 #include "yolotag/detector.hpp"
 #include "tool_main.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
+#include "yolotag/sink.hpp"
 #include "yolotag/source.hpp"
-#include "yolotag/yolo_format/labels.hpp"
 
 namespace fs = std::filesystem;
 using namespace yolotag;
@@ -106,52 +104,43 @@ int run(const Options& o) {
   StagePtr<Detector> detector;
   if (o.labels == "detector") detector = make_stage<Detector>(*cfg.detector, env);
 
-  const fs::path img_dir = o.out / "images" / o.split, lab_dir = o.out / "labels" / o.split;
-  fs::create_directories(img_dir);
-  fs::create_directories(lab_dir);
+  // The one dataset writer of the tree is the yolo_dataset sink: this tool only feeds it frames
+  // (all to one split) with the labels asked for.
+  if (o.split != "train" && o.split != "val" && o.split != "test") usage("--split must be train, val or test");
+  const auto quoted = [](const std::string& text) {
+    std::string q = "\"";
+    for (char c : text) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return q + "\"";
+  };
+  std::string id_list;
+  for (std::size_t k = 0; k < ids.size(); ++k) id_list += (k ? ", " : "") + std::to_string(ids[k]);
+  const std::string split = o.split == "train" ? "[1, 0, 0]" : o.split == "val" ? "[0, 1, 0]" : "[0, 0, 1]";
+  const std::string sink_yaml =
+      "plugin: yolo_dataset\npath: " + quoted(fs::absolute(o.out).string()) + "\nclass_ids: [" + id_list +
+      "]\nlabels: " + std::string(detector ? "detections" : "ground_truth") +
+      "\nmin_confidence: " + std::to_string(detector ? 0.0 : o.min_visible) + "\nmin_side: " + std::to_string(o.min_side) +
+      "\nsplit: " + split + "\nprefix: " + quoted(o.prefix + "_") + "\njpeg_quality: " + std::to_string(o.jpeg_quality) + "\n";
+  StageConfig sink_config = load_stage_text(sink_yaml, PluginKind::kSink, fs::current_path(), registry);
+  sink_config.key_path = "yolo_dataset";
+  StagePtr<Sink> sink = make_stage<Sink>(sink_config, env);
+
   std::size_t seen = 0, written = 0, objects = 0;
   while (auto frame = source->next()) {
     if (seen++ % o.every != 0) continue;
     if (frame->image.empty()) continue;
-    const int w = frame->image.cols, h = frame->image.rows;
-    std::vector<Detection> markers;
-    if (detector) {
-      markers = detector->detect(*frame);
-    } else {
-      for (const Detection& d : frame->gt_markers)
-        if (d.confidence >= o.min_visible) markers.push_back(d);
-    }
-    std::string text;
-    for (const Detection& d : markers) {
-      const auto it = std::find(ids.begin(), ids.end(), d.id);
-      if (it == ids.end()) continue;
-      // The one label rule of the tree (the yolo_dataset sink's).
-      const auto line = yolo::pose_label(d, static_cast<int>(it - ids.begin()), w, h, o.min_side);
-      if (!line) continue;
-      text += *line + "\n";
-      ++objects;
-    }
-    char name[64];
-    std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(frame->seq));
-    const std::string stem = o.prefix + "_" + name;
-    if (!cv::imwrite((img_dir / (stem + ".jpg")).string(), frame->image,
-                     {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality}))
-      throw StageError("yolov8-dataset", "cannot write " + (img_dir / (stem + ".jpg")).string());
-    std::ofstream(lab_dir / (stem + ".txt")) << text;
+    FrameResult r;
+    r.index = written;
+    r.frame = std::move(*frame);
+    if (detector) r.detections = detector->detect(r.frame);
+    objects += detector ? r.detections.size() : r.frame.gt_markers.size();
+    sink->write(r);
     ++written;
     if (o.max && written >= o.max) break;
   }
   source->close();
   if (detector) detector->close();
-
-  // data.yaml: class names and the marker id of each class, keypoint layout.
-  std::ofstream y(o.out / "data.yaml");
-  y << "path: .\nkpt_shape: [4, 3]\nnames:\n";
-  for (std::size_t k = 0; k < ids.size(); ++k) y << "  " << k << ": tag36h11_" << ids[k] << "\n";
-  y << "ids: [";
-  for (std::size_t k = 0; k < ids.size(); ++k) y << (k ? ", " : "") << ids[k];
-  y << "]\n";
-  std::cout << o.split << "/" << o.prefix << ": " << written << " images, " << objects << " markers (" << seen
+  sink->close();  // writes data.yaml
+  std::cout << o.split << "/" << o.prefix << ": " << written << " images, " << objects << " markers seen (" << seen
             << " frames seen)\n";
   return 0;
 }

@@ -118,7 +118,7 @@ TEST(YoloDataset, WritesADatasetFromASimulatedFlight) {
   }
   sink.close();
 
-  const YAML::Node y = YAML::LoadFile((dir / "dataset.yaml").string());
+  const YAML::Node y = YAML::LoadFile((dir / "data.yaml").string());
   EXPECT_EQ(y["path"].as<std::string>(), fs::absolute(dir).string());
   EXPECT_EQ(y["train"].as<std::string>(), "images/train");
   EXPECT_EQ(y["kpt_shape"][0].as<int>(), 4);

@@ -64,6 +64,23 @@ std::vector<PoseEstimate> PluginHarness::filter_all(const std::vector<PoseEstima
   return out;
 }
 
+std::vector<PoseEstimate> PluginHarness::filter_causal(const std::vector<PoseEstimate>& raw) {
+  std::vector<PoseEstimate> out;
+  Filter& f = as<Filter>();
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    std::vector<PoseEstimate> got = f.push(raw[i]);
+    if (got.size() != 1)
+      throw Error("plugin '" + config_.plugin + "': push " + std::to_string(i) + " returned " +
+                  std::to_string(got.size()) + " estimates; a causal filter returns exactly one");
+    if (got[0].t != raw[i].t)
+      throw Error("plugin '" + config_.plugin + "': push " + std::to_string(i) + " returned the time " +
+                  std::to_string(got[0].t) + " for an input at " + std::to_string(raw[i].t));
+    out.push_back(std::move(got[0]));
+  }
+  if (!f.flush().empty()) throw Error("plugin '" + config_.plugin + "': a causal filter's flush() returned estimates");
+  return out;
+}
+
 void PluginHarness::write(const FrameResult& result) { as<Sink>().write(result); }
 
 void PluginHarness::close() {

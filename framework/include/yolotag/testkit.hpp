@@ -51,6 +51,10 @@ class PluginHarness {
   PoseEstimate solve(const Frame& frame, const std::vector<Detection>& detections);
   // Filter: pushes every estimate, then flushes; returns all outputs in order.
   std::vector<PoseEstimate> filter_all(const std::vector<PoseEstimate>& raw);
+  // Filter, checking the causal contract on the way: every push returns exactly one estimate
+  // with the input's timestamp, and flush() returns nothing. Throws Error naming the push that
+  // broke it.
+  std::vector<PoseEstimate> filter_causal(const std::vector<PoseEstimate>& raw);
   void write(const FrameResult& result);
   void close();
 

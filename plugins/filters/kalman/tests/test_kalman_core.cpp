@@ -243,10 +243,8 @@ TEST(KalmanCore, GatingRejectsInjectedOutliers) {
   EXPECT_LT(err_gated, 0.25 * err_plain) << "the outliers pulled the gated filter";
 }
 
-TEST(KalmanCore, ConsecutiveGatedPosesReanchorKeepingTheVelocity) {
-  Options o;
-  o.max_consecutive_gated = 5;
-  KalmanFilter f(o);
+// Two seconds of x moving at 0.3 m/s at 30 Hz; returns the last measurement (its r kept).
+Measurement settle_at_constant_velocity(KalmanFilter& f) {
   Measurement m;
   m.r = some_r();
   for (int i = 0; i < 60; ++i) {
@@ -254,6 +252,14 @@ TEST(KalmanCore, ConsecutiveGatedPosesReanchorKeepingTheVelocity) {
     m.z(0) = 0.3 * m.t;
     f.push(m);
   }
+  return m;
+}
+
+TEST(KalmanCore, ConsecutiveGatedPosesReanchorKeepingTheVelocity) {
+  Options o;
+  o.max_consecutive_gated = 5;
+  KalmanFilter f(o);
+  Measurement m = settle_at_constant_velocity(f);
   const double v = f.last().x(1);
   EXPECT_NEAR(v, 0.3, 0.02);
   for (int i = 60; i < 65; ++i) {  // the world moved by 2 m (a wrong start, a changed map)
@@ -302,13 +308,7 @@ TEST(KalmanCore, GapGrowsCovarianceAndLongGapRestarts) {
   Options o;
   o.max_gap_s = 0.5;
   KalmanFilter f(o);
-  Measurement m;
-  m.r = some_r();
-  for (int i = 0; i < 60; ++i) {
-    m.t = i / 30.0;
-    m.z(0) = 0.3 * m.t;
-    f.push(m);
-  }
+  Measurement m = settle_at_constant_velocity(f);
   const double steady = f.position_covariance(f.last().p)(0, 0);
   m.t += 0.4;  // short gap: predicted over, the prior variance grows
   m.z(0) = 0.3 * m.t;

@@ -37,19 +37,10 @@ Eigen::Matrix<double, 6, 6> cov(double sxy, double sz, double syaw) {
   return d.asDiagonal();
 }
 
+// Pushes one by one; the test kit checks the causal contract (one out per push, same time).
 std::vector<PoseEstimate> run_causal(const std::string& yaml, const std::vector<PoseEstimate>& in) {
   PluginHarness h(yaml, PluginKind::kFilter);
-  auto& f = dynamic_cast<yolotag::Filter&>(h.stage());
-  std::vector<PoseEstimate> out;
-  for (const PoseEstimate& p : in) {
-    auto got = f.push(p);
-    EXPECT_EQ(got.size(), 1u) << "causal mode returns one estimate per push";
-    if (got.size() == 1) {
-      EXPECT_EQ(got[0].t, p.t);
-      out.push_back(got[0]);
-    }
-  }
-  EXPECT_TRUE(f.flush().empty());
+  std::vector<PoseEstimate> out = h.filter_causal(in);
   h.close();
   return out;
 }

@@ -28,7 +28,6 @@ target_include_directories(yolotag_bebop_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/c
 target_link_libraries(yolotag_bebop_io PUBLIC PkgConfig::BEBOP_AV opencv_core opencv_imgproc Threads::Threads)
 target_compile_options(yolotag_bebop_io PRIVATE -Wall -Wextra)
 
-if(FALSE)
 # The controller side of the link: discovery, ARNetworkAL session, video receive and decode.
 add_library(yolotag_bebop_link STATIC src/link.cpp)
 target_include_directories(yolotag_bebop_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -46,9 +45,16 @@ target_link_libraries(yolotag-bebop-sim PRIVATE yolotag_bebop_protocol yolotag_b
 target_compile_definitions(yolotag-bebop-sim PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS yolotag-bebop-sim RUNTIME DESTINATION bin)
 
-endif()
 if(YOLOTAG_BUILD_TESTS)
   yolotag_add_plugin_test(test_bebop_protocol SOURCES tests/test_protocol.cpp LIBRARIES yolotag_bebop_protocol)
   yolotag_add_plugin_test(test_bebop_vehicle SOURCES tests/test_vehicle.cpp LIBRARIES yolotag_bebop_vehicle)
   yolotag_add_plugin_test(test_bebop_codec SOURCES tests/test_codec.cpp LIBRARIES yolotag_bebop_io yolotag_bebop_protocol)
+endif()
+
+if(YOLOTAG_BUILD_TESTS)
+  # Loopback tests: spawn build/bin/yolotag-bebop-sim on 127.0.0.1 ports derived from the pid.
+  yolotag_add_plugin_test(test_bebop_loopback SOURCES tests/test_loopback.cpp
+                          LIBRARIES yolotag_bebop_link yolotag_sim_core)
+  add_dependencies(test_bebop_loopback yolotag-bebop-sim)
+  set_tests_properties(test_bebop_loopback PROPERTIES TIMEOUT 180)
 endif()

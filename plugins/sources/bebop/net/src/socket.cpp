@@ -70,6 +70,18 @@ WaitResult wait_fd(int fd, bool for_write, std::chrono::milliseconds timeout, co
   }
 }
 
+WaitResult wait_fds(const std::vector<int>& fds, std::chrono::milliseconds timeout, const Waker* waker) {
+  std::vector<pollfd> p;
+  for (int fd : fds) p.push_back(pollfd{fd, POLLIN, 0});
+  if (waker) p.push_back(pollfd{waker->fd(), POLLIN, 0});
+  int r;
+  do {
+    r = poll(p.data(), p.size(), static_cast<int>(timeout.count()));
+  } while (r < 0 && errno == EINTR);
+  if (waker && (p.back().revents & POLLIN)) return WaitResult::kWoken;
+  return r > 0 ? WaitResult::kReady : WaitResult::kTimeout;
+}
+
 bool is_loopback(const std::string& ipv4) {
   in_addr a{};
   if (inet_pton(AF_INET, ipv4.c_str(), &a) != 1) return false;

@@ -36,6 +36,9 @@ enum class WaitResult { kReady, kTimeout, kWoken };
 // Waits until `fd` is readable (or writable), the timeout passes or `waker` fires.
 WaitResult wait_fd(int fd, bool for_write, std::chrono::milliseconds timeout, const Waker* waker);
 
+// Waits until any of `fds` is readable, the timeout passes or `waker` fires.
+WaitResult wait_fds(const std::vector<int>& fds, std::chrono::milliseconds timeout, const Waker* waker);
+
 class UdpSocket {
  public:
   // Binds to address:port (port 0: any free port). Throws std::runtime_error naming both.

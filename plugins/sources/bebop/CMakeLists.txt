@@ -58,3 +58,12 @@ if(YOLOTAG_BUILD_TESTS)
   add_dependencies(test_bebop_loopback yolotag-bebop-sim)
   set_tests_properties(test_bebop_loopback PROPERTIES TIMEOUT 180)
 endif()
+
+if(YOLOTAG_BUILD_TESTS)
+  # End to end over loopback through yolotag-run (needs the apriltag, epnp, butterworth, csv
+  # and sim plugins and yolotag-eval, all in the default build): ATE against the sim source,
+  # and Ctrl-C within 1 s.
+  add_test(NAME test_bebop_pipeline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pipeline_over_loopback.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_bebop_pipeline PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+endif()

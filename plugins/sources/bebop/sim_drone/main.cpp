@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
         if (now_state != FlightState::kLanded) battery = std::max(0.0, battery - h * 100.0 / 1500.0);
         if (t_phys + 1e-9 >= next_truth) {
           next_truth += 0.01;
-          if (truth) {
+          if (truth && std::abs(t_phys - next_frame) > 1e-9) {  // else the frame row below
             Eigen::Vector3d p, v;
             double yaw, roll, pitch;
             FlightState st;
@@ -341,6 +341,14 @@ int main(int argc, char** argv) {
 
       if (t_phys + 1e-9 >= next_frame) {
         const double t_frame = next_frame;
+        if (truth) {  // a row at every frame time too, so poses pair with the truth exactly
+          Eigen::Vector3d tp, tv;
+          double tyaw, troll, tpitch;
+          FlightState tst;
+          truth_at(t_frame, &tp, &tv, &tyaw, &troll, &tpitch, &tst);
+          truth << t_frame << ',' << tp.x() << ',' << tp.y() << ',' << tp.z() << ',' << tyaw << ',' << tv.x() << ','
+                << tv.y() << ',' << tv.z() << ',' << bebop::vehicle::to_string(tst) << '\n';
+        }
         cv::Mat image;
         const bool streaming = link.video_enabled();  // nothing is rendered for nobody
         if (eight) {

@@ -1,0 +1,15 @@
+# A real Parrot Bebop2: join its Wi-Fi (BebopDrone-XXXXXX), then
+#   build/bin/yolotag-run pipelines/bebop_live_apriltag.yaml
+# The source only watches (VideoEnable, navdata); it never pilots. Read docs/bebop.md (safety)
+# first. Never run this from tests or CI: it talks to the drone's address, 192.168.42.1.
+camera:
+  calibration: config/bebop2_camera.yaml
+  mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
+map: config/lab_wall_map.yaml
+source:   {plugin: bebop, address: 192.168.42.1, discovery_port: 44444, d2c_port: 43210, stream_port: 55004,
+           control_port: 55005, timeout_ms: 1500, color: false}
+detector: {plugin: apriltag, family: tag36h11, decimate: 2, threads: 2}
+solver:   {plugin: epnp}
+filter:   {plugin: butterworth, order: 2, cutoff_hz: 4.0}
+sinks:
+  - {plugin: csv, path: ../out/bebop_live_apriltag/poses.csv, detections_path: ../out/bebop_live_apriltag/detections.csv}

@@ -1,0 +1,70 @@
+#!/bin/bash
+# End to end over 127.0.0.1: yolotag-bebop-sim flies the spiral eight, yolotag-run localises
+# it through the `bebop` source (pipelines/bebop_sim_apriltag.yaml), yolotag-eval scores the
+# poses against the simulator's truth CSV; the same flight through the `sim` source is the
+# reference (ATE within 1 cm). Then Ctrl-C: yolotag-run with the bebop source must exit within
+# 1 s of SIGINT while streaming and while the simulator is gone.
+# usage: pipeline_over_loopback.sh BUILD_DIR SOURCE_DIR
+set -u
+build=$1; src=$2
+work=$(mktemp -d); trap 'kill $sim_pid 2>/dev/null; rm -rf "$work"' EXIT
+sim_pid=
+base=$(( 21000 + ($$ * 37) % 30000 / 10 * 10 ))
+disc=$base c2d=$((base+1)) srv=$((base+2)) d2c=$((base+3)) vid=$((base+4))
+ports="--set source.address=127.0.0.1 --set source.discovery_port=$disc --set source.d2c_port=$d2c --set source.stream_port=$vid --set source.control_port=$((vid+1))"
+fail=0
+duration=14
+
+"$build/bin/yolotag-bebop-sim" --bind 127.0.0.1 --discovery-port $disc --c2d-port $c2d --stream-port $srv \
+  --fly spiral_eight --preset paper --duration-s $duration --truth-csv "$work/truth.csv" > "$work/sim.out" 2> "$work/sim.err" &
+sim_pid=$!
+for i in $(seq 200); do grep -q listening "$work/sim.out" 2>/dev/null && break; sleep 0.1; done
+"$build/bin/yolotag-run" "$src/pipelines/bebop_sim_apriltag.yaml" $ports \
+  --set sinks.0.path="$work/bebop/poses.csv" --set sinks.0.detections_path="$work/bebop/det.csv" \
+  --stats-json "$work/bebop/stats.json" > "$work/run.out" 2>&1 &
+run=$!
+# A live source never ends by itself: when the simulated flight is over, stop it like a user.
+wait $sim_pid; sim_pid=; sleep 0.5; kill -INT $run; wait $run; rc=$?
+echo "yolotag-run (bebop) exit $rc"; tail -3 "$work/run.out"
+[ $rc -eq 0 ] || { echo "FAIL: yolotag-run with the bebop source failed"; fail=1; }
+"$build/bin/yolotag-run" "$src/pipelines/sim_apriltag_spiral_eight.yaml" --set source.duration_s=$duration \
+  --set sinks.0.path="$work/sim/poses.csv" --set sinks.0.detections_path="$work/sim/det.csv" \
+  --set sinks.0.gt_markers_path="$work/sim/gt.csv" > "$work/runsim.out" 2>&1 || { echo "sim source run failed"; fail=1; }
+ate() {
+  "$build/bin/yolotag-eval" "$@" --json | python3 -c '
+import json, sys
+def find(d):
+    if isinstance(d, dict):
+        if "ate_rmse_3d" in d: return d["ate_rmse_3d"]
+        for v in d.values():
+            r = find(v)
+            if r is not None: return r
+    return None
+print(find(json.load(sys.stdin)))'
+}
+a_bebop=$(ate "$work/bebop/poses.csv" "$work/truth.csv") || { echo "eval of the bebop run failed"; fail=1; }
+a_sim=$(ate "$work/sim/poses.csv") || { echo "eval of the sim run failed"; fail=1; }
+n=$(($(wc -l < "$work/bebop/poses.csv") - 1))
+echo "ATE 3-D: bebop source $a_bebop m over $n poses, sim source $a_sim m"
+python3 -c "import sys; b,s=float('$a_bebop'),float('$a_sim'); sys.exit(0 if (abs(b-s) <= 0.01 and $n >= 100) else 1)" \
+  || { echo "FAIL: bebop ATE not within 1 cm of the sim source's (or too few poses)"; fail=1; }
+
+# Ctrl-C with the simulator gone (the source is in its reconnect backoff).
+"$build/bin/yolotag-run" "$src/pipelines/bebop_sim_apriltag.yaml" $ports --set sinks.0.path="$work/c/poses.csv" \
+  --set sinks.0.detections_path="$work/c/det.csv" > "$work/c.out" 2>&1 &
+run=$!; sleep 2; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
+dt=$(python3 -c "print(round($t1-$t0,3))"); echo "Ctrl-C with no simulator: exit $rc after $dt s"
+python3 -c "import sys; sys.exit(0 if $dt < 1.0 and $rc == 0 else 1)" || { echo "FAIL: Ctrl-C took too long"; fail=1; }
+
+# Ctrl-C while streaming.
+"$build/bin/yolotag-bebop-sim" --bind 127.0.0.1 --discovery-port $disc --c2d-port $c2d --stream-port $srv \
+  --fly spiral_eight --preset clean > "$work/sim2.out" 2>/dev/null &
+sim_pid=$!
+for i in $(seq 200); do grep -q listening "$work/sim2.out" 2>/dev/null && break; sleep 0.1; done
+"$build/bin/yolotag-run" "$src/pipelines/bebop_sim_apriltag.yaml" $ports --set sinks.0.path="$work/d/poses.csv" \
+  --set sinks.0.detections_path="$work/d/det.csv" > "$work/d.out" 2>&1 &
+run=$!; sleep 4; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
+dt=$(python3 -c "print(round($t1-$t0,3))"); nd=$(($(wc -l < "$work/d/poses.csv") - 1))
+echo "Ctrl-C while streaming ($nd poses): exit $rc after $dt s"
+python3 -c "import sys; sys.exit(0 if $dt < 1.0 and $rc == 0 and $nd > 0 else 1)" || { echo "FAIL: Ctrl-C while streaming"; fail=1; }
+exit $fail

@@ -67,3 +67,18 @@ if(YOLOTAG_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pipeline_over_loopback.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(test_bebop_pipeline PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
+
+# Speed figures (not a test): build/bin/bench_bebop; results in docs/bebop.md.
+add_executable(bench_bebop bench/bench_bebop.cpp)
+target_link_libraries(bench_bebop PRIVATE yolotag_bebop_protocol yolotag_bebop_io yolotag_sim_core)
+target_compile_definitions(bench_bebop PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               YOLOTAG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# A short libFuzzer run of the four protocol fuzz targets (about 48 s of fuzzing plus their
+# build with clang); skipped where Debian's clang is missing.
+find_program(YOLOTAG_CLANGXX clang++)
+if(YOLOTAG_BUILD_TESTS AND YOLOTAG_CLANGXX)
+  add_test(NAME test_bebop_fuzz_short
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 12 ${CMAKE_BINARY_DIR}/fuzz)
+  set_tests_properties(test_bebop_fuzz_short PROPERTIES TIMEOUT 600 ENVIRONMENT CXX_FUZZ=${YOLOTAG_CLANGXX})
+endif()

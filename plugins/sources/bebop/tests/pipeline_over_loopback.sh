@@ -14,6 +14,8 @@ disc=$base c2d=$((base+1)) srv=$((base+2)) d2c=$((base+3)) vid=$((base+4))
 ports="--set source.address=127.0.0.1 --set source.discovery_port=$disc --set source.d2c_port=$d2c --set source.stream_port=$vid --set source.control_port=$((vid+1))"
 fail=0
 duration=14
+# Waits (up to 30 s) for a pattern in a file: the run has got that far.
+wait_for() { for i in $(seq 300); do grep -q "$1" "$2" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
 
 "$build/bin/yolotag-bebop-sim" --bind 127.0.0.1 --discovery-port $disc --c2d-port $c2d --stream-port $srv \
   --fly spiral_eight --preset paper --duration-s $duration --truth-csv "$work/truth.csv" > "$work/sim.out" 2> "$work/sim.err" &
@@ -52,7 +54,7 @@ python3 -c "import sys; b,s=float('$a_bebop'),float('$a_sim'); sys.exit(0 if (ab
 # Ctrl-C with the simulator gone (the source is in its reconnect backoff).
 "$build/bin/yolotag-run" "$src/pipelines/bebop_sim_apriltag.yaml" $ports --set sinks.0.path="$work/c/poses.csv" \
   --set sinks.0.detections_path="$work/c/det.csv" > "$work/c.out" 2>&1 &
-run=$!; sleep 2; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
+run=$!; wait_for "Connection refused" "$work/c.out"; sleep 1; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
 dt=$(python3 -c "print(round($t1-$t0,3))"); echo "Ctrl-C with no simulator: exit $rc after $dt s"
 python3 -c "import sys; sys.exit(0 if $dt < 1.0 and $rc == 0 else 1)" || { echo "FAIL: Ctrl-C took too long"; fail=1; }
 
@@ -63,7 +65,7 @@ sim_pid=$!
 for i in $(seq 200); do grep -q listening "$work/sim2.out" 2>/dev/null && break; sleep 0.1; done
 "$build/bin/yolotag-run" "$src/pipelines/bebop_sim_apriltag.yaml" $ports --set sinks.0.path="$work/d/poses.csv" \
   --set sinks.0.detections_path="$work/d/det.csv" > "$work/d.out" 2>&1 &
-run=$!; sleep 4; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
+run=$!; wait_for "connected to" "$work/d.out"; sleep 3; t0=$(date +%s.%N); kill -INT $run; wait $run; rc=$?; t1=$(date +%s.%N)
 dt=$(python3 -c "print(round($t1-$t0,3))"); nd=$(($(wc -l < "$work/d/poses.csv") - 1))
 echo "Ctrl-C while streaming ($nd poses): exit $rc after $dt s"
 python3 -c "import sys; sys.exit(0 if $dt < 1.0 and $rc == 0 and $nd > 0 else 1)" || { echo "FAIL: Ctrl-C while streaming"; fail=1; }

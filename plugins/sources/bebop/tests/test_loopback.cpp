@@ -228,3 +228,48 @@ TEST(BebopLoopback, InterruptEndsDiscoveryStreamingAndReconnectWithinOneSecond) 
     t.join();
   }
 }
+
+TEST(BebopLoopback, CommandsModeTakesOffFliesByPcmdAndLands) {
+  const Ports p = ports(4);
+  bebop::testing::SimProcess sim(sim_args(p, {"--fly", "commands", "--preset", "clean"}));
+  BebopLink link(link_options(p));
+  ASSERT_TRUE(link.next_frame());
+  auto pump_until = [&](auto pred, double seconds) {
+    const auto t0 = Clock::now();
+    while (seconds_since(t0) < seconds) {
+      if (!link.next_frame()) return false;
+      if (pred(link.telemetry())) return true;
+    }
+    return false;
+  };
+  using proto::FlyingState;
+  EXPECT_TRUE(pump_until([](const proto::Telemetry& t) { return t.flying_state == FlyingState::kLanded; }, 3));
+  link.send_command(proto::encode_command(proto::cmd::kTakeOff), true);
+  EXPECT_TRUE(pump_until([](const proto::Telemetry& t) { return t.flying_state == FlyingState::kTakingOff; }, 3));
+  ASSERT_TRUE(pump_until([](const proto::Telemetry& t) {
+    return t.flying_state == FlyingState::kHovering && t.altitude && *t.altitude > 0.9;
+  }, 8)) << "no hover at ~1 m after take-off";
+  EXPECT_NEAR(*link.telemetry().altitude, 1.0, 0.1);
+  // Pitch forward at 40 Hz for 1.5 s: facing the wall (+y), so NED speedY = -vy < 0.
+  proto::Pcmd pc;
+  pc.flag = 1;
+  pc.pitch = 50;
+  const auto t0 = Clock::now();
+  auto last = Clock::now() - std::chrono::seconds(1);
+  bool flying = false;
+  while (seconds_since(t0) < 1.5) {
+    if (Clock::now() - last >= std::chrono::milliseconds(25)) {
+      last = Clock::now();
+      pc.last_word = proto::pcmd_timestamp_and_seq(static_cast<std::uint32_t>(seconds_since(t0) * 1000), 0);
+      link.send_command(proto::encode_pcmd(pc), false);
+    }
+    ASSERT_TRUE(link.next_frame());
+    flying = flying || link.telemetry().flying_state == FlyingState::kFlying;
+  }
+  EXPECT_TRUE(flying);
+  ASSERT_TRUE(link.telemetry().speed_y);
+  EXPECT_LT(*link.telemetry().speed_y, -0.3f) << "PCMD pitch did not move the drone forward";
+  link.send_command(proto::encode_command(proto::cmd::kLanding), true);
+  EXPECT_TRUE(pump_until([](const proto::Telemetry& t) { return t.flying_state == FlyingState::kLanded; }, 10));
+  EXPECT_EQ(link.stats().commands_unacked, 0u);
+}

@@ -109,11 +109,10 @@ bool BebopLink::connect_once(std::string* error) {
              "; is another controller connected?)";
     return false;
   }
-  if (!reply->stream_port) {
-    *error = "discovery: " + disc.to_string() + " offers no ARStream2 ports (ARStream v1 only firmware is not supported "
-             "by this source)";
-    return false;
-  }
+  // Without ARStream2 ports the firmware streams ARStream v1 on buffer 125 (acked on 13).
+  stream_v1_ = !reply->stream_port;
+  v1_ = std::make_unique<proto::Stream1Reassembler>();
+  v1_frames_ = -1;
   c2d_ = net::Endpoint{o_.address, static_cast<std::uint16_t>(reply->c2d_port)};
   {
     std::lock_guard<std::mutex> l(send_mu_);
@@ -135,8 +134,8 @@ bool BebopLink::connect_once(std::string* error) {
   last_rx_ = last_video_rx_ = last_ping_ = Clock::now();
   ++stats_.connects;
   send_command(proto::encode_u8_command(proto::cmd::kVideoEnable, 1), true);
-  event("connected to " + disc.to_string() + " (c2d " + std::to_string(reply->c2d_port) + ", video rtp " +
-        std::to_string(*reply->stream_port) + ")");
+  event("connected to " + disc.to_string() + " (c2d " + std::to_string(reply->c2d_port) + ", video " +
+        (stream_v1_ ? std::string("ARStream v1") : "rtp " + std::to_string(*reply->stream_port)) + ")");
   return true;
 }
 
@@ -264,12 +263,48 @@ void BebopLink::handle_net(const std::vector<std::uint8_t>& d) {
       ++stats_.acks_sent;
     }
     if (f.type == FrameType::kDataWithAck && dup_.is_duplicate(f.buffer_id, f.seq)) continue;  // a retry
+    if (f.buffer_id == b::kD2cVideoData) {
+      handle_v1_fragment(f);
+      continue;
+    }
     if (f.buffer_id == b::kD2cEvents || f.buffer_id == b::kD2cNavdata) {
       if (auto c = proto::decode_command(f.payload.data(), f.payload.size())) {
         if (proto::apply_event(*c, &telemetry_)) ++(f.buffer_id == b::kD2cNavdata ? stats_.navdata : stats_.events);
       }
     }
   }
+}
+
+void BebopLink::handle_v1_fragment(const proto::NetFrame& f) {
+  if (!v1_) return;
+  last_video_rx_ = Clock::now();
+  const auto frag = proto::parse_fragment(f.payload.data(), f.payload.size());
+  if (!frag) return;
+  auto done = v1_->push(*frag);
+  {
+    // The ack the drone's ARStream sender waits for: the mask of the fragments held.
+    std::lock_guard<std::mutex> l(send_mu_);
+    proto::NetFrame ack;
+    ack.type = proto::FrameType::kData;
+    ack.buffer_id = proto::buffer::kC2dVideoAck;
+    ack.seq = seq_.next(ack.buffer_id);
+    ack.payload = proto::encode_ack(v1_->ack());
+    send_frame(ack);
+  }
+  stats_.v1 = v1_->stats();
+  if (!done) return;
+  // v1 carries no timestamp: frame numbers at the nominal rate give the drone's frame clock.
+  proto::AccessUnit u;
+  u.annexb = std::move(done->data);
+  u.has_idr = done->flush;
+  v1_frames_ = v1_frames_ < 0 ? done->frame_number
+                              : v1_frames_ + static_cast<std::uint16_t>(done->frame_number - v1_last_);
+  v1_last_ = done->frame_number;
+  const auto ticks = static_cast<std::uint32_t>(std::llround(static_cast<double>(v1_frames_) * proto::kRtpClockHz / o_.fps));
+  u.rtp_timestamp = ticks;
+  std::vector<proto::AccessUnit> units;
+  units.push_back(std::move(u));
+  decode_units(units, Clock::now());
 }
 
 void BebopLink::handle_rtp(const std::vector<std::uint8_t>& d, Clock::time_point arrival) {

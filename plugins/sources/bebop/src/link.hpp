@@ -22,6 +22,7 @@
 #include "bebop/codec/h264.hpp"
 #include "bebop/net/socket.hpp"
 #include "bebop/protocol/arnetworkal.hpp"
+#include "bebop/protocol/arstream1.hpp"
 #include "bebop/protocol/commands.hpp"
 #include "bebop/protocol/rtp.hpp"
 
@@ -49,6 +50,7 @@ struct LinkStats {
   double last_rtt_ms = 0;
   std::uint64_t frames_decoded = 0, decode_failures = 0;
   proto::DepacketizerStats rtp;  // summed over sessions
+  proto::Stream1Stats v1;        // ARStream v1 (current session)
   std::vector<double> decode_ms;        // per decoded frame
   std::vector<double> packet_to_frame_ms;  // last RTP packet of a frame -> frame returned
 };
@@ -94,6 +96,7 @@ class BebopLink {
   void handle_net(const std::vector<std::uint8_t>& d);
   void handle_rtp(const std::vector<std::uint8_t>& d, Clock::time_point arrival);
   void decode_units(std::vector<proto::AccessUnit>& units, Clock::time_point arrival);
+  void handle_v1_fragment(const proto::NetFrame& f);
   void send_frame(proto::NetFrame f);
   void service_timers();
   void event(const std::string& e);
@@ -113,6 +116,10 @@ class BebopLink {
   std::unique_ptr<proto::RtpDepacketizer> depack_;
   proto::DepacketizerStats rtp_before_;  // of earlier sessions
   std::unique_ptr<codec::H264Decoder> decoder_;
+  bool stream_v1_ = false;  // the drone offered no ARStream2 ports: v1 on buffer 125
+  std::unique_ptr<proto::Stream1Reassembler> v1_;
+  std::int64_t v1_frames_ = -1;  // unwrapped frame number (they wrap at 65535)
+  std::uint16_t v1_last_ = 0;
   bool have_ts0_ = false;
   std::int64_t ts_ext_ = 0;  // unwrapped RTP timestamp of the newest frame
   std::deque<VideoFrame> ready_;

@@ -273,3 +273,22 @@ TEST(BebopLoopback, CommandsModeTakesOffFliesByPcmdAndLands) {
   EXPECT_TRUE(pump_until([](const proto::Telemetry& t) { return t.flying_state == FlyingState::kLanded; }, 10));
   EXPECT_EQ(link.stats().commands_unacked, 0u);
 }
+
+TEST(BebopLoopback, ArStreamV1WhenTheDroneOffersNoRtpPorts) {
+  const Ports p = ports(5);
+  bebop::testing::SimProcess sim(sim_args(p, {"--fly", "spiral_eight", "--preset", "clean", "--no-arstream2"}));
+  BebopLink link(link_options(p));
+  double last_t = -1;
+  for (int i = 0; i < 30; ++i) {
+    auto f = link.next_frame();
+    ASSERT_TRUE(f);
+    EXPECT_EQ(f->image.cols, 856);
+    EXPECT_GT(f->t, last_t);
+    last_t = f->t;
+  }
+  const LinkStats st = link.stats();
+  EXPECT_EQ(st.rtp.packets, 0u) << "no RTP was offered";
+  EXPECT_GE(st.v1.frames, 30u);
+  EXPECT_GT(st.v1.fragments, st.v1.frames) << "frames travel as several fragments";
+  EXPECT_EQ(st.v1.lost_frames, 0u);
+}

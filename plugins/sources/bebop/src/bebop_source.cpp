@@ -57,6 +57,9 @@ class BebopSource final : public Source {
     o.reorder_window = static_cast<std::size_t>(p.get_int("reorder_window"));
     o.color = p.get_bool("color");
     o.fps = p.get_double("fps");
+    // Link events (connected, lost, reconnect failures) are the stage's warnings, at once:
+    // a reconnect can keep next() busy for a long time.
+    o.on_event = [this](const std::string& e) { ctx_.warn(e); };
     if (p.has("stats_path")) stats_path_ = p.get_path("stats_path").string();
     try {
       link_ = std::make_unique<bebop::BebopLink>(o);

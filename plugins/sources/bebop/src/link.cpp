@@ -48,6 +48,10 @@ LinkStats BebopLink::stats() const {
 void BebopLink::interrupt() { waker_.wake(); }
 
 void BebopLink::event(const std::string& e) {
+  if (o_.on_event) {
+    o_.on_event(e);
+    return;
+  }
   std::lock_guard<std::mutex> l(events_mu_);
   events_.push_back(e);
 }

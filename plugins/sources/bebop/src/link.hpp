@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,6 +41,9 @@ struct LinkOptions {
   bool color = true;
   double fps = 30;                   // only to number frames from their RTP timestamps
   std::string controller_name = "yolotag";
+  // Called at once with each link event (from the thread running next_frame()); without it
+  // events queue for take_events().
+  std::function<void(const std::string&)> on_event;
 };
 
 struct LinkStats {

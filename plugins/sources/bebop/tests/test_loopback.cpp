@@ -109,6 +109,9 @@ TEST(BebopLoopback, SurvivesLossAndJitterAndCountsLosses) {
                                               "--jitter-ms", "20", "--idr-interval", "15", "--bitrate-kbps", "1500",
                                               "--seed", "3"}));
   LinkOptions o = link_options(p);
+  // This test is about packet loss, not link loss: a loaded machine can starve the simulator
+  // for longer than the other tests' 800 ms.
+  o.timeout_ms = 3000;
   BebopLink link(o);
   int frames = 0, recoveries = 0;
   double last_t = -1, max_gap = 0;

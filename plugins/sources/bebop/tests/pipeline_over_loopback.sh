@@ -49,9 +49,19 @@ def find(d):
 print(find(json.load(sys.stdin)))'
 }
 a_bebop=$(ate "$work/bebop/poses.csv" "$work/truth.csv") || { echo "eval of the bebop run failed"; fail=1; }
-a_sim=$(ate "$work/sim/poses.csv") || { echo "eval of the sim run failed"; fail=1; }
+# The same time window: the bebop run starts when it has connected and ends with the stream.
+python3 - "$work/bebop/poses.csv" "$work/sim/poses.csv" "$work/sim/window.csv" <<'PY'
+import csv, sys
+t = [float(r["t"]) for r in csv.DictReader(open(sys.argv[1]))]
+rows = list(csv.DictReader(open(sys.argv[2])))
+with open(sys.argv[3], "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=rows[0].keys())
+    w.writeheader()
+    w.writerows(r for r in rows if min(t) - 1e-6 <= float(r["t"]) <= max(t) + 1e-6)
+PY
+a_sim=$(ate "$work/sim/window.csv") || { echo "eval of the sim run failed"; fail=1; }
 n=$(($(wc -l < "$work/bebop/poses.csv") - 1))
-echo "ATE 3-D: bebop source $a_bebop m over $n poses, sim source $a_sim m"
+echo "ATE 3-D: bebop source $a_bebop m over $n poses, sim source $a_sim m over the same time window"
 python3 -c "import sys; b,s=float('$a_bebop'),float('$a_sim'); sys.exit(0 if (abs(b-s) <= 0.01 and $n >= 40) else 1)" \
   || { echo "FAIL: bebop ATE not within 1 cm of the sim source's (or too few poses)"; fail=1; }
 

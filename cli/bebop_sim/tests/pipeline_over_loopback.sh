@@ -84,8 +84,8 @@ wait_for listening "$work/sim2.out"
 run=$!; wait_for "connected to" "$work/d.out"; sleep 3; t0=$(date +%s.%N); kill -INT $run
 for i in $(seq 30); do kill -0 $run 2>/dev/null || break; sleep 0.1; done
 if kill -0 $run 2>/dev/null; then
-  echo "KNOWN RUNNER HANG: yolotag-run still running 3 s after SIGINT while streaming; second SIGINT"
-  kill -INT $run; wait $run
+  echo "FAIL: yolotag-run still running 3 s after SIGINT while streaming"; fail=1
+  kill -KILL $run; wait $run || true
 else
   wait $run; rc=$?; t1=$(date +%s.%N); dt=$(python3 -c "print(round($t1-$t0,3))")
   echo "Ctrl-C while streaming: exit $rc after $dt s"

@@ -1,0 +1,40 @@
+# yolotag-bebop-sim: a simulated Bebop2, the drone's side of the ARSDK3 protocol on loopback. It
+# joins two plugins' libraries — the bebop source's wire formats, codec and flight model, and
+# the sim source's renderer — which is why it, its loopback tests and its benchmark live here
+# and not in either plugin's folder.
+if(NOT TARGET yolotag_bebop_protocol OR NOT TARGET yolotag_sim_core)
+  return()
+endif()
+
+add_executable(yolotag-bebop-sim main.cpp drone.cpp)
+target_link_libraries(yolotag-bebop-sim PRIVATE yolotag_bebop_protocol yolotag_bebop_vehicle yolotag_bebop_io
+                                                yolotag_sim_core)
+target_compile_definitions(yolotag-bebop-sim PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+yolotag_target_defaults(yolotag-bebop-sim)
+install(TARGETS yolotag-bebop-sim RUNTIME DESTINATION bin)
+
+# Speed figures (not a test): build/bin/bench_bebop; results in docs/bebop.md.
+add_executable(bench_bebop bench/bench_bebop.cpp)
+target_link_libraries(bench_bebop PRIVATE yolotag_bebop_protocol yolotag_bebop_io yolotag_sim_core)
+target_compile_definitions(bench_bebop PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               YOLOTAG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+yolotag_target_defaults(bench_bebop)
+
+if(YOLOTAG_BUILD_TESTS)
+  # Loopback tests: spawn build/bin/yolotag-bebop-sim on 127.0.0.1 ports derived from the pid.
+  add_executable(test_bebop_loopback tests/test_loopback.cpp)
+  target_link_libraries(test_bebop_loopback PRIVATE yolotag_bebop_link yolotag_sim_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_bebop_loopback PRIVATE YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                         YOLOTAG_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  yolotag_target_defaults(test_bebop_loopback)
+  add_dependencies(test_bebop_loopback yolotag-bebop-sim yolotag_source_bebop)
+  add_test(NAME test_bebop_loopback COMMAND test_bebop_loopback WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(test_bebop_loopback PROPERTIES TIMEOUT 180)
+
+  # End to end over loopback through yolotag-run (needs the apriltag, epnp, butterworth, csv
+  # and sim plugins and yolotag-eval, all in the default build): ATE against the sim source,
+  # and Ctrl-C within 1 s.
+  add_test(NAME test_bebop_pipeline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pipeline_over_loopback.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_bebop_pipeline PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+endif()

@@ -135,13 +135,19 @@ def export(model, path, w, h):
 
 
 def write_sidecar(path, model, cfg, w, h, conf, metrics, fmt="yolotag-raw-v1"):
-    ids = cfg.get("ids") or list(range(1, model.nc + 1))
     side = dict(
         format=fmt,
         input=dict(width=w, height=h, channels="bgr", scale=1.0 / 255.0, letterbox_pad=114),
         nc=model.nc, reg_max=model.reg_max, nkpt=model.nkpt, strides=list(model.strides),
-        outputs=output_names(model),
-        ids=ids, names=[f"tag36h11_{i}" for i in ids], family="tag36h11",
+        outputs=output_names(model))
+    if cfg.get("names") and not cfg.get("ids"):
+        # class-agnostic model (train/gen): the class is the marker family, the id comes from decoding
+        side.update(class_agnostic=True, names=list(cfg["names"]), families=list(cfg["names"]),
+                    family=cfg["names"][0])
+    else:
+        ids = cfg.get("ids") or list(range(1, model.nc + 1))
+        side.update(ids=ids, names=[f"tag36h11_{i}" for i in ids], family="tag36h11")
+    side.update(
         conf=conf,
         train=dict(width=cfg["width"], depth=cfg["depth"], imgsz=cfg["imgsz"], epochs=cfg["epochs"]),
     )

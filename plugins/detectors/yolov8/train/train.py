@@ -20,6 +20,7 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 import argparse
 import copy
+import glob
 import json
 import math
 import random
@@ -40,7 +41,11 @@ DEFAULTS = dict(
     data=[], val_data=None, imgsz=[448, 256], nc=8, ids=None, width=0.125, depth=0.33, reg_max=16, nkpt=4,
     epochs=10, batch=16, lr0=0.002, lrf=0.05, weight_decay=5e-4, warmup_iters=300, ema_decay=0.9999, ema_tau=1000,
     threads=2, seed=0, save_every=200, log_every=20, val_images=400, max_train_images=0,
-    time_limit_h=0, conf_thr=0.25,
+    time_limit_h=0, conf_thr=0.25, names=None,
+    # data_glob: patterns (relative to the config) of data roots looked for again at every epoch's
+    # start, so a generator can add chunks while training runs; epoch_iters fixes the epoch length
+    # (and with epochs the LR schedule) however much data there is; 0 = one pass over the data.
+    data_glob=[], epoch_iters=0, save_every_s=0,
     aug=dict(mosaic=0.5, affine=0.8, degrees=5.0, translate=0.1, scale=[0.7, 1.4], shear=2.0, perspective=0.0003,
              hsv=0.8, blur=0.3, noise=0.3),
     loss=dict(box=7.5, cls=0.5, dfl=1.5, pose=12.0, kobj=1.0),
@@ -65,6 +70,8 @@ def load_config(path, overrides):
         if cfg["val_data"]:
             cfg["val_data"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d))
                                for d in cfg["val_data"]]
+        cfg["data_glob"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d))
+                            for d in cfg["data_glob"]]
     for o in overrides:
         k, v = o.split("=", 1)
         cfg[k] = yaml.safe_load(v)
@@ -152,8 +159,15 @@ def main(argv=None):
             yaml.safe_dump(cfg, f, sort_keys=False)
     log(f"{'resuming' if ckpt else 'starting'}: {json.dumps(cfg)}")
 
+    def train_roots():
+        roots = list(cfg["data"])
+        for g in cfg["data_glob"]:
+            roots += sorted(d for d in glob.glob(g) if os.path.isdir(d) and not d.endswith(".tmp"))
+        return roots
+
     t0 = time.time()
-    train = RamDataset(cfg["data"], "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log)
+    roots = train_roots()
+    train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log)
     val = RamDataset(cfg["val_data"] or cfg["data"], "val", w, h, cfg["nkpt"], cfg["val_images"], log=log)
     log(f"data in RAM: {len(train)} train, {len(val)} val images ({train.images.nbytes / 1e9:.2f} GB), "
         f"{sum(len(l) for l in train.labels)} train markers, {time.time() - t0:.0f} s")
@@ -164,7 +178,7 @@ def main(argv=None):
     opt = build_optimizer(model, cfg["lr0"], cfg["weight_decay"])
     ema = ModelEMA(model, cfg["ema_decay"], cfg["ema_tau"])
     criterion = YoloLoss(model, **cfg["loss"])
-    iters_per_epoch = len(train) // cfg["batch"]
+    iters_per_epoch = int(cfg["epoch_iters"]) or len(train) // cfg["batch"]
     total_iters = iters_per_epoch * cfg["epochs"]
     epoch, it_in_epoch, global_it, best = 0, 0, 0, -1.0
     train_seconds = 0.0
@@ -197,8 +211,24 @@ def main(argv=None):
 
     model.train()
     stop = False
+    last_save = time.time()
+    first_epoch = True
+    aug = None
     while epoch < cfg["epochs"] and not stop:
+        if cfg["data_glob"] and not first_epoch:
+            new_roots = train_roots()
+            if new_roots != roots:
+                roots = new_roots
+                aug = train = None  # free the old copy first
+                train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log)
+                log(f"data rescanned: {len(roots)} roots, {len(train)} train images, "
+                    f"{sum(len(l) for l in train.labels)} markers")
+        first_epoch = False
         perm = np.random.RandomState(cfg["seed"] * 1000 + epoch).permutation(len(train))
+        if len(perm) < iters_per_epoch * cfg["batch"]:  # fixed-length epochs over a small data set
+            reps = -(-iters_per_epoch * cfg["batch"] // len(perm))
+            rs = np.random.RandomState(cfg["seed"] * 1000 + epoch)
+            perm = np.concatenate([rs.permutation(len(train)) for _ in range(reps)])
         aug = Augmenter(train, cfg["aug"], seed=cfg["seed"] * 1000003 + global_it)
         tl, tn, tw = 0.0, 0, time.time()
         while it_in_epoch < iters_per_epoch:
@@ -226,8 +256,10 @@ def main(argv=None):
                 log(f"epoch {epoch} it {it_in_epoch}/{iters_per_epoch} lr {lr:.5f} loss {tl / tn:.4f} "
                     + " ".join(f"{k} {v:.3f}" for k, v in parts.items()) + f" {ips:.1f} img/s")
                 tl, tn, tw = 0.0, 0, time.time()
-            if global_it % cfg["save_every"] == 0:
+            if global_it % cfg["save_every"] == 0 or (cfg["save_every_s"] and
+                                                         time.time() - last_save > cfg["save_every_s"]):
                 checkpoint()
+                last_save = time.time()
             if args.max_iters and global_it >= args.max_iters:
                 stop = True
                 break

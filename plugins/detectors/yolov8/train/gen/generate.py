@@ -222,9 +222,10 @@ def procedural_background(rng, W, H):
 
 def distractor_texture(rng):
     """A planar non-marker: (texture float32 [0,1], nominal side in texture px). Kinds:
-    checkerboard, bordered random grid of a size no learned family has, a negative family's
+    checkerboard, bordered random grid of a size no learned family has (2, 10 or 12 data cells
+    across; tag16h5 / 25h9 / 36h11 have 4 / 5 / 6), a negative family's
     real tag, a text card, a solid square / frame / concentric squares."""
-    kind = rng.choice(["checker", "grid", "negfam", "text", "square"], p=[0.22, 0.2, 0.23, 0.2, 0.15])
+    kind = rng.choice(["checker", "grid", "negfam", "text", "square"], p=[0.25, 0.12, 0.23, 0.25, 0.15])
     cp = 12
     if kind == "checker":
         r, c = int(rng.integers(2, 9)), int(rng.integers(2, 9))
@@ -232,7 +233,7 @@ def distractor_texture(rng):
         k = np.kron(cells, np.ones((cp, cp), np.float32))
         k = np.pad(k, cp, constant_values=1.0)
     elif kind == "grid":
-        n = int(rng.choice([3, 7, 8, 9]))
+        n = int(rng.choice([2, 10, 12]))  # data cells across: no learned family has 4-6
         cells = (rng.random((n, n)) < 0.5).astype(np.float32)
         cells = np.pad(cells, 1, constant_values=0.0)
         cells = np.pad(cells, 1, constant_values=1.0)

@@ -5,7 +5,9 @@ image; the box of each marker is recomputed from its transformed corners, which 
 planar square (a transformed axis-aligned box is not).
 
 Label line: `class cx cy w h x1 y1 v1 x2 y2 v2 x3 y3 v3 x4 y4 v4`, all normalised to [0, 1]
-by the image size; corner order TL, TR, BR, BL; v = 2 visible, 0 outside the image.
+by the image size; corner order TL, TR, BR, BL; v = 2 visible, 0 outside the image (with
+coordinates "0 0", as the yolo_dataset sink writes: position unknown, NaN in memory; or with
+the true coordinates, as train/gen writes them).
 In memory a label row is (class, x1, y1, x2, y2, kx1, ky1, kv1, ...) in letterboxed pixels.
 """
 import glob
@@ -56,7 +58,10 @@ def parse_label_file(path, w0, h0, nkpt):
                     row += [0.0] * (3 * nkpt)
                 else:
                     for k in range(nkpt):
-                        row += [float(v[5 + 3 * k]) * w0, float(v[6 + 3 * k]) * h0, float(v[7 + 3 * k])]
+                        kx, ky, kv = float(v[5 + 3 * k]), float(v[6 + 3 * k]), float(v[7 + 3 * k])
+                        if kv <= 0 and kx == 0 and ky == 0:
+                            kx = ky = float("nan")  # outside the image, position not given
+                        row += [kx * w0, ky * h0, kv]
             rows.append(row)
     return np.array(rows, np.float32).reshape(-1, 5 + 3 * nkpt)
 
@@ -69,7 +74,7 @@ def read_data_yaml(root):
 class RamDataset:
     """Every image of a split, letterboxed to (w, h) and kept as one uint8 array."""
 
-    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print):
+    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print, canonical=False):
         if isinstance(roots, str):
             roots = [roots]
         files = []
@@ -98,7 +103,7 @@ class RamDataset:
             for k in range(nkpt):
                 lab[:, 5 + 3 * k] = lab[:, 5 + 3 * k] * r + left
                 lab[:, 6 + 3 * k] = lab[:, 6 + 3 * k] * r + top
-            self.labels.append(lab)
+            self.labels.append(canonicalise_corners(lab, nkpt) if canonical else lab)
             self.scales.append(r)
             self.offsets.append((left, top))
             self.sizes.append((w0, h0))
@@ -120,8 +125,13 @@ def corners_to_boxes(lab, nkpt, w, h, min_area_ratio=0.35, min_size=2.0):
     if nkpt:
         kx = out[:, 5::3][:, :nkpt]
         ky = out[:, 6::3][:, :nkpt]
-        has = (out[:, 7::3][:, :nkpt] > 0).any(1) | ((kx != 0) | (ky != 0)).any(1)
-        x1, y1, x2, y2 = kx.min(1), ky.min(1), kx.max(1), ky.max(1)
+        # unknown corners (NaN: outside the image in a label file that gives no position) do
+        # not count for the box
+        known = np.isfinite(kx) & np.isfinite(ky)
+        has = known.any(1)
+        big = np.float32(1e9)
+        x1, y1 = np.where(known, kx, big).min(1), np.where(known, ky, big).min(1)
+        x2, y2 = np.where(known, kx, -big).max(1), np.where(known, ky, -big).max(1)
         out[has, 1], out[has, 2], out[has, 3], out[has, 4] = x1[has], y1[has], x2[has], y2[has]
         inside = (kx >= -0.5) & (kx <= w - 0.5) & (ky >= -0.5) & (ky <= h - 0.5)
         vis = out[:, 7::3][:, :nkpt]
@@ -209,6 +219,35 @@ def augment_noise(img, rng):
     return np.clip(img.astype(np.float32) + noise, 0, 255).astype(np.uint8)
 
 
+def canonicalise_corners(lab, nkpt):
+    """Reorders each marker's corners so that the first is the one nearest the image's top-left
+    direction from the marker's centre, keeping their cyclic order (clockwise on screen). A
+    class-agnostic network cannot see which corner is the tag's own top-left (that is in the
+    code: any id, any rotation); it learns this image-based order, and decoding the code
+    finds the rotation (train/gen/code_decode.py). Markers with an unknown corner keep their
+    order with every corner invisible (no keypoint loss)."""
+    if len(lab) == 0 or nkpt != 4:
+        return lab
+    out = lab.copy()
+    kx, ky, kv = out[:, 5::3][:, :4], out[:, 6::3][:, :4], out[:, 7::3][:, :4]
+    ok = np.isfinite(kx).all(1) & np.isfinite(ky).all(1)
+    if (~ok).any():
+        v = kv.copy()
+        v[~ok] = 0.0
+        out[:, 7::3][:, :4] = v
+    if ok.any():
+        cx, cy = kx[ok].mean(1, keepdims=True), ky[ok].mean(1, keepdims=True)
+        ang = np.arctan2(ky[ok] - cy, kx[ok] - cx)
+        d = np.abs(np.angle(np.exp(1j * (ang + 0.75 * np.pi))))
+        start = d.argmin(1)
+        idx = (start[:, None] + np.arange(4)[None]) % 4
+        rows = np.nonzero(ok)[0]
+        for c in range(3):
+            block = out[rows][:, 5 + c::3][:, :4]
+            out[rows[:, None], 5 + c + 3 * np.arange(4)[None]] = np.take_along_axis(block, idx, 1)
+    return out
+
+
 class Augmenter:
     def __init__(self, ds, cfg, seed=0):
         self.ds, self.cfg = ds, cfg
@@ -254,7 +293,8 @@ class Augmenter:
             return lab
         nk = self.ds.nkpt
         kx, ky = lab[:, 5::3][:, :nk], lab[:, 6::3][:, :nk]
-        cx, cy = kx.mean(1), ky.mean(1)
+        with np.errstate(invalid="ignore"):
+            cx, cy = np.nanmean(kx, 1), np.nanmean(ky, 1)
         keep = (cx > x1) & (cx < x2) & (cy > y1) & (cy < y2)
         lab = lab[keep]
         kx, ky = lab[:, 5::3][:, :nk], lab[:, 6::3][:, :nk]
@@ -288,6 +328,8 @@ class Augmenter:
             img = augment_blur(img, rng)
         if rng.random() < cfg.get("noise", 0.3):
             img = augment_noise(img, rng)
+        if cfg.get("canonical_corners", False):
+            lab = canonicalise_corners(lab, ds.nkpt)
         return img, lab
 
 
@@ -298,6 +340,7 @@ def collate(images, labels):
     rows = []
     for i, lab in enumerate(labels):
         if len(lab):
+            lab = np.nan_to_num(lab, nan=0.0)  # unknown corners are invisible: any value
             rows.append(np.concatenate([np.full((len(lab), 1), i, np.float32), lab], 1))
     width = 1 + (labels[0].shape[1] if labels else 5)
     t = torch.from_numpy(np.concatenate(rows, 0)) if rows else torch.zeros(0, width)

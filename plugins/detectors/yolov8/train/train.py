@@ -46,6 +46,9 @@ DEFAULTS = dict(
     # start, so a generator can add chunks while training runs; epoch_iters fixes the epoch length
     # (and with epochs the LR schedule) however much data there is; 0 = one pass over the data.
     data_glob=[], epoch_iters=0, save_every_s=0,
+    # canonical_corners: the keypoints' order is image-based (data.canonicalise_corners), for
+    # class-agnostic models whose id (and so the tag's rotation) comes from decoding
+    canonical_corners=False,
     aug=dict(mosaic=0.5, affine=0.8, degrees=5.0, translate=0.1, scale=[0.7, 1.4], shear=2.0, perspective=0.0003,
              hsv=0.8, blur=0.3, noise=0.3),
     loss=dict(box=7.5, cls=0.5, dfl=1.5, pose=12.0, kobj=1.0),
@@ -167,8 +170,10 @@ def main(argv=None):
 
     t0 = time.time()
     roots = train_roots()
-    train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log)
-    val = RamDataset(cfg["val_data"] or cfg["data"], "val", w, h, cfg["nkpt"], cfg["val_images"], log=log)
+    canon = bool(cfg["canonical_corners"])
+    train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log, canonical=canon)
+    val = RamDataset(cfg["val_data"] or cfg["data"], "val", w, h, cfg["nkpt"], cfg["val_images"], log=log,
+                     canonical=canon)
     log(f"data in RAM: {len(train)} train, {len(val)} val images ({train.images.nbytes / 1e9:.2f} GB), "
         f"{sum(len(l) for l in train.labels)} train markers, {time.time() - t0:.0f} s")
 
@@ -220,7 +225,8 @@ def main(argv=None):
             if new_roots != roots:
                 roots = new_roots
                 aug = train = None  # free the old copy first
-                train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log)
+                train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log,
+                                   canonical=canon)
                 log(f"data rescanned: {len(roots)} roots, {len(train)} train images, "
                     f"{sum(len(l) for l in train.labels)} markers")
         first_epoch = False
@@ -229,7 +235,7 @@ def main(argv=None):
             reps = -(-iters_per_epoch * cfg["batch"] // len(perm))
             rs = np.random.RandomState(cfg["seed"] * 1000 + epoch)
             perm = np.concatenate([rs.permutation(len(train)) for _ in range(reps)])
-        aug = Augmenter(train, cfg["aug"], seed=cfg["seed"] * 1000003 + global_it)
+        aug = Augmenter(train, dict(cfg["aug"], canonical_corners=canon), seed=cfg["seed"] * 1000003 + global_it)
         tl, tn, tw = 0.0, 0, time.time()
         while it_in_epoch < iters_per_epoch:
             ti = time.time()

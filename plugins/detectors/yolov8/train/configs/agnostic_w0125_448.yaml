@@ -28,6 +28,7 @@ log_every: 10
 val_images: 300
 max_train_images: 10000   # RAM: 10,000 x 448x256x3 = 3.4 GB
 conf_thr: 0.5
+canonical_corners: true   # image-based corner order; the decode finds the tag's rotation
 # the generator already rotates (0-360), tilts, blurs and adds noise; data.py's augmentations
 # add mosaic, any rotation (corners are the marker's own, so rotating keeps them right) and scale
 aug: {mosaic: 0.4, affine: 0.7, degrees: 180.0, translate: 0.1, scale: [0.6, 1.5], shear: 2.0,

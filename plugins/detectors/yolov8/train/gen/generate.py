@@ -6,7 +6,7 @@ train/data.py reads and the yolo_dataset sink writes):
 
     OUT/images/SPLIT/NAME.jpg
     OUT/labels/SPLIT/NAME.txt   class cx cy w h x1 y1 v1 ... x4 y4 v4 (normalised; TL TR BR BL;
-                                v = 2 inside the image, 0 and "0 0" outside)
+                                v = 2 inside the image, 0 outside, with the true position)
     OUT/markers_SPLIT.csv       per marker: family, id, corners in pixels, size, tilt, blur ...
     OUT/data.yaml               nc, names (class = family), kpt_shape
 
@@ -499,10 +499,10 @@ def label_lines(markers, W, H):
         bw, bh = (x2 - x1) / W, (y2 - y1) / H
         v = [f"{m['cls']} {cx:.6f} {cy:.6f} {bw:.6f} {bh:.6f}"]
         for x, y in c:
-            if -0.5 <= x <= W - 0.5 and -0.5 <= y <= H - 0.5:
-                v.append(f"{(x + 0.5) / W:.6f} {(y + 0.5) / H:.6f} 2")
-            else:
-                v.append("0 0 0")
+            # outside the image: v = 0 with the true (out-of-range) position, which data.py uses
+            # for the box and the corner order (the yolo_dataset sink writes "0 0 0" instead)
+            vis = 2 if (-0.5 <= x <= W - 0.5 and -0.5 <= y <= H - 0.5) else 0
+            v.append(f"{(x + 0.5) / W:.6f} {(y + 0.5) / H:.6f} {vis}")
         lines.append(" ".join(v))
     return lines
 

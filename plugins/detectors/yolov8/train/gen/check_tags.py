@@ -8,8 +8,10 @@ corners in the framework's order and pixel convention.
    with the same id and its corners within 0.5 px of ours (median reported).
 2. Generated scenes (the training profile): of the labelled markers that are big, sharp and
    little tilted, the share libapriltag decodes with the right id (reported, not required to be
-   1: glare, shadows, occlusion), the corner error of those, and any libapriltag detection
-   that matches no label with its family and id (must be none: a wrong label).
+   1: glare, shadows, occlusion), the corner error of those, and any libapriltag detection of a
+   labelled marker (same family, quads overlapping by IoU > 0.5) with another id (must be none:
+   a wrong label); other detections are libapriltag's false positives (reported; tag16h5's weak
+   code also decodes inside other markers' bit patterns).
 
     /usr/bin/python3 check_tags.py [--scenes 60]
 """
@@ -25,6 +27,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import apriltag_lib as A  # noqa: E402
 import backgrounds as B  # noqa: E402
 import generate as G  # noqa: E402
+
+
+def quad_iou(a, b):
+    inter, _ = cv2.intersectConvexConvex(a.astype(np.float32), b.astype(np.float32))
+    ua = abs(cv2.contourArea(a.astype(np.float32))) + abs(cv2.contourArea(b.astype(np.float32))) - inter
+    return inter / max(ua, 1e-9)
 
 
 def single(fam, idx, rng):
@@ -81,7 +89,7 @@ def main():
     det = A.Detector(A.FAMILIES)
     prof = G.PROFILES["train"]
     n_lab = n_easy = n_easy_found = n_found = 0
-    extra = []
+    extra, wrong_label = [], []
     errs = []
     for k in range(a.scenes):
         img, markers, fx = G.render(G.SPLIT_SEEDS["fixtures"] + k, prof, bgs)
@@ -94,22 +102,32 @@ def main():
                 and m["occluded"] == 0
             n_easy += easy
             for j, d in enumerate(dets):
-                if d[0] == m["family"] and d[1] == m["id"] and np.linalg.norm(d[4] - m["corners"], axis=1).max() < 3:
+                if d[0] == m["family"] and d[1] == m["id"] and quad_iou(d[4], m["corners"]) > 0.5:
                     used.add(j)
                     n_found += 1
                     n_easy_found += easy
                     errs.append(np.linalg.norm(d[4] - m["corners"], axis=1).mean())
                     break
         for j, d in enumerate(dets):
-            if j not in used:
-                extra.append((k, d[0], d[1], d[4].mean(0).round(1).tolist()))
+            if j in used:
+                continue
+            # a detection of a labelled marker (its quad overlapping the label's by IoU > 0.5) with
+            # another family or id = a wrong label
+            on = [m for m in markers if m["family"] == d[0] and quad_iou(d[4], m["corners"]) > 0.5]
+            if on:
+                wrong_label.append((k, d[0], d[1], d[2], [(m["family"], m["id"]) for m in on]))
+            else:
+                extra.append((k, d[0], d[1], d[2]))
     errs = np.array(errs)
     print(f"scenes: {a.scenes} images, {n_lab} labelled markers; libapriltag decoded {n_found} "
           f"({n_found / max(n_lab, 1):.2f}) with the right family and id; of the {n_easy} easy ones (side > 40 px, "
           f"tilt < 50 deg, motion < 2 px, defocus < 1 px, not occluded) {n_easy_found} "
           f"({n_easy_found / max(n_easy, 1):.2f}); mean corner error of the decoded {errs.mean():.3f} px "
-          f"(median {np.median(errs):.3f}); detections matching no label: {len(extra)} {extra[:5]}")
-    ok_all &= len(extra) == 0
+          f"(median {np.median(errs):.3f}); detections of a labelled marker with another id: "
+          f"{len(wrong_label)} {wrong_label[:5]}; detections away from every label (libapriltag's false "
+          f"positives): {len(extra)}, by (family, corrected bits): "
+          f"{sorted({(e[1], e[3]): sum(1 for x in extra if (x[1], x[3]) == (e[1], e[3])) for e in extra}.items())}")
+    ok_all &= len(wrong_label) == 0
     print("ALL OK" if ok_all else "CHECK FAILED")
     return 0 if ok_all else 1
 

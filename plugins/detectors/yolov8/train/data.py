@@ -74,7 +74,9 @@ def read_data_yaml(root):
 class RamDataset:
     """Every image of a split, letterboxed to (w, h) and kept as one uint8 array."""
 
-    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print, canonical=False):
+    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print, canonical=False, reuse=None):
+        """reuse: an earlier RamDataset of the same size and settings whose decoded images and
+        labels are copied for the files it has (a rescan that found new chunks decodes only those)."""
         if isinstance(roots, str):
             roots = [roots]
         files = []
@@ -90,7 +92,16 @@ class RamDataset:
         self.files = files
         self.images = np.empty((len(files), h, w, 3), np.uint8)
         self.labels, self.scales, self.offsets, self.sizes = [], [], [], []
+        old = {f: j for j, f in enumerate(reuse.files)} if reuse is not None else {}
         for i, p in enumerate(files):
+            if p in old:
+                j = old[p]
+                self.images[i] = reuse.images[j]
+                self.labels.append(reuse.labels[j])
+                self.scales.append(reuse.scales[j])
+                self.offsets.append(reuse.offsets[j])
+                self.sizes.append(reuse.sizes[j])
+                continue
             img = cv2.imread(p, cv2.IMREAD_COLOR)
             if img is None:
                 raise IOError(f"cannot read image {p}")

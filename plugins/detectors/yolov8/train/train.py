@@ -224,9 +224,10 @@ def main(argv=None):
             new_roots = train_roots()
             if new_roots != roots:
                 roots = new_roots
-                aug = train = None  # free the old copy first
+                aug = None
+                # decodes only the new chunks' images (peak RAM: both copies)
                 train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log,
-                                   canonical=canon)
+                                   canonical=canon, reuse=train)
                 log(f"data rescanned: {len(roots)} roots, {len(train)} train images, "
                     f"{sum(len(l) for l in train.labels)} markers")
         first_epoch = False

@@ -7,7 +7,8 @@ or tune a model on it.
 
 A ground-truth marker is found by a detection whose box (from its corners) has IoU >= 0.5 with
 the marker's; "right id" also needs the right family and the decoded id. Corner error: mean
-distance of the four corners (pixels of the 640x360 frame).
+distance of the four corners (pixels of the 640x360 frame; the network alone, which knows no
+rotation, under the best of the 4 cyclic orders; with decoding, in the decoded rotation).
 
     /usr/bin/python3 eval_generalisation.py CHECKPOINT [--conf 0.5] [--json OUT.json]
 """
@@ -106,12 +107,14 @@ def main():
                           class_aware=False)
         corners = [((d[6:].reshape(4, 3)[:, :2] - [left, top]) / r) for d in det]
         fam = [names[int(d[5])] for d in det]
-        ids = []
+        ids, dcorners = [], []
         for c, f in zip(corners, fam):
             res = D.decode(grey, c, f)
             ids.append(res["id"] if res["ok"] else -1)
+            k = max(res["rotation"], 0)  # the network's corner order is image-based: the decode's
+            dcorners.append(c[[(i + k) % 4 for i in range(4)]])  # rotation gives the tag's own
         results = {"yolo": [(f, None, c) for f, c in zip(fam, corners)],
-                   "yolo+decode": [(f, i, c) for f, i, c in zip(fam, ids, corners)]}
+                   "yolo+decode": [(f, i, c) for f, i, c in zip(fam, ids, dcorners)]}
         if not a.no_apriltag:
             for dec in (1, 2):
                 results[f"apriltag_d{dec}"] = [(d[0], d[1], d[4]) for d in at[dec].detect(grey)]
@@ -130,7 +133,11 @@ def main():
                 right = f == rows[g]["family"] and (i is None or i == int(rows[g]["id"]))
                 if k != "yolo" and not right:
                     fps[k] += 1  # a wrong id is a false positive
-                found[g] = (True, right, float(np.linalg.norm(c - gtc[g], axis=1).mean()))
+                if k == "yolo":  # no id, no rotation: the best of the 4 cyclic orders
+                    err = min(float(np.linalg.norm(np.roll(c, s, 0) - gtc[g], axis=1).mean()) for s in range(4))
+                else:
+                    err = float(np.linalg.norm(c - gtc[g], axis=1).mean())
+                found[g] = (True, right, err)
             for g in range(len(rows)):
                 per_gt[k].append(found.get(g, (False, False, float("nan"))))
     n = len(all_rows)
@@ -140,7 +147,7 @@ def main():
     out = {"checkpoint": a.checkpoint, "conf": a.conf, "images": len(images), "markers": n,
            "net_ms_per_image_torch": 1000 * t_net / len(images)}
     print(f"{len(images)} images, {n} markers; network {out['net_ms_per_image_torch']:.1f} ms/image (torch)")
-    print(f"{'detector':14s} {'recall':>7s} {'right id':>8s} {'prec':>6s} {"corner px (median)":>9s} | right-id recall by "
+    print(f"{'detector':14s} {'recall':>7s} {'right id':>8s} {'prec':>6s} {'corner px':>9s} | right-id recall by "
           f"side <20/20-40/40-80/>80 px | motion <0.5/0.5-3/3-6/>6 px | tilt <30/30-50/>50 deg")
     for k, v in per_gt.items():
         v = np.array(v, dtype=object)

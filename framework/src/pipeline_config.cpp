@@ -58,8 +58,10 @@ std::vector<std::string> split_path(const std::string& key_path) {
   return parts;
 }
 
+// A list index as --set writes it. Nine digits at most: no list is that long, and the check must
+// not overflow std::stoul on "sinks.99999999999999999999".
 bool is_index(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 class Validator {

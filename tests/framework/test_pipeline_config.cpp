@@ -77,6 +77,14 @@ TEST(PipelineConfig, BadSetValuesNameTheOverride) {
     EXPECT_NE(m.find("--set detector.decimat=3: detector.decimat: unknown key 'decimat' for plugin 'test_detector' (did you mean 'decimate'?)"), std::string::npos) << m;
   }
   EXPECT_THROW(Override::parse("no_equals_sign"), ConfigError);
+  // An index too large for any integer type is the same configuration error, not an abort.
+  try {
+    load_pipeline(dir / "p.yaml", {Override::parse("sinks.99999999999999999999.path=x")}, registry());
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'99999999999999999999' is not an index of a list of 1"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PipelineConfig, ResolvedYamlIsStableAndReloadsToTheSameConfig) {

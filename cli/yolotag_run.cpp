@@ -177,6 +177,7 @@ int main(int argc, char** argv) {
   if (!stats_json.empty()) {
     std::ofstream out(stats_json);
     out << stats.to_json();
+    out.close();  // a full disk shows only when the buffer is written out
     if (!out) {
       std::cerr << "error: cannot write " << stats_json << "\n";
       return 1;

@@ -140,3 +140,13 @@ TEST(Cli, ACsvSinkOnAFullDiskExitsOneAtOnceNamingTheSink) {
   EXPECT_LT(seconds, 5.0) << "10^8 frames take minutes: the run did not stop at the failure";
   EXPECT_NE(r.output.find("error: sinks.0 (csv): write to /dev/full failed"), std::string::npos) << r.output;
 }
+
+TEST(Cli, StatsJsonOnAFullDiskIsAnError) {
+  const fs::path dir = test::fresh_dir("cli_stats_full");
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 5}\n"
+                                   "sinks: [{plugin: csv, path: out.csv}]\n");
+  const auto r = test::run_command(run_cmd((dir / "p.yaml").string() + " --quiet --stats-json /dev/full"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("error: cannot write /dev/full"), std::string::npos) << r.output;
+  EXPECT_EQ(test::lines_of(test::read_file(dir / "out.csv")).size(), 6u) << "the run's own output is kept";
+}

@@ -150,3 +150,10 @@ TEST(YolotagAb, UsageAndMissingRunner) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("expected NAME:key=value"), std::string::npos) << r.err;
 }
+
+TEST(EvalCli, AnIouThresholdOutsideZeroToOneIsRefused) {
+  const fs::path dir = temp_dir("min_iou");
+  const Result r = run({YOLOTAG_EVAL_BIN, write_run(dir).string(), "--min-iou", "2"});
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("--min-iou 2.000000 is outside (0, 1]"), std::string::npos) << r.err;
+}

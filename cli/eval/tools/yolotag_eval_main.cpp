@@ -86,6 +86,9 @@ Args parse_args(int argc, char** argv) {
   if (a.files.empty() || a.files.size() > 2) throw EvalError("give EST and optionally GT (see --help)");
   if (a.detections.has_value() != a.gt_detections.has_value())
     throw EvalError("--detections and --gt-markers go together");
+  // IoU lies in [0, 1]; a threshold above 1 would silently match nothing.
+  if (!(a.min_iou > 0.0 && a.min_iou <= 1.0))
+    throw EvalError("--min-iou " + std::to_string(a.min_iou) + " is outside (0, 1]");
   return a;
 }
 

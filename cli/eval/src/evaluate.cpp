@@ -135,8 +135,12 @@ std::string EvalResult::to_text() const {
   line("Hausdorff 3-D", hausdorff_3d, "m");
   line("Frechet 2-D", frechet_2d, "m");
   line("Frechet 3-D", frechet_3d, "m");
-  line("RPE trans RMSE (1 s)", rpe ? rpe->trans.rmse : kNaN, "m");
-  line("RPE yaw RMSE (1 s)", rpe ? rpe->yaw_deg.rmse : kNaN, "deg");
+  // The label carries the interval actually used (--rpe-delta).
+  char rpe_trans[64], rpe_yaw[64];
+  std::snprintf(rpe_trans, sizeof rpe_trans, "RPE trans RMSE (%g s)", options.rpe_delta_s);
+  std::snprintf(rpe_yaw, sizeof rpe_yaw, "RPE yaw RMSE (%g s)", options.rpe_delta_s);
+  line(rpe_trans, rpe ? rpe->trans.rmse : kNaN, "m");
+  line(rpe_yaw, rpe ? rpe->yaw_deg.rmse : kNaN, "deg");
   if (detection) {
     line("detection recall", detection->recall, "");
     line("detection precision", detection->precision, "");

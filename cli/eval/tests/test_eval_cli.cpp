@@ -157,3 +157,11 @@ TEST(EvalCli, AnIouThresholdOutsideZeroToOneIsRefused) {
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.err.find("--min-iou 2.000000 is outside (0, 1]"), std::string::npos) << r.err;
 }
+
+TEST(EvalCli, TheRpeLabelNamesTheIntervalUsed) {
+  const fs::path dir = temp_dir("rpe_label");
+  const Result r = run({YOLOTAG_EVAL_BIN, write_run(dir).string(), "--rpe-delta", "0.5"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("RPE trans RMSE (0.5 s)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(1 s)"), std::string::npos) << r.out;
+}

@@ -165,3 +165,16 @@ TEST(EvalCli, TheRpeLabelNamesTheIntervalUsed) {
   EXPECT_NE(r.out.find("RPE trans RMSE (0.5 s)"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("(1 s)"), std::string::npos) << r.out;
 }
+
+TEST(EvalCli, AnExportOntoItsOwnInputIsRefusedAndTheInputKept) {
+  const fs::path dir = temp_dir("export_self");
+  const fs::path csv = write_run(dir);
+  std::ifstream before_in(csv);
+  const std::string before((std::istreambuf_iterator<char>(before_in)), std::istreambuf_iterator<char>());
+  const Result r = run({YOLOTAG_EVAL_BIN, csv.string(), "--export-tum", (dir / "." / "poses.csv").string()});
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("is an input of this run"), std::string::npos) << r.err;
+  std::ifstream after_in(csv);
+  const std::string after((std::istreambuf_iterator<char>(after_in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(before, after);
+}

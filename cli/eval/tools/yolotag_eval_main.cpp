@@ -86,6 +86,20 @@ Args parse_args(int argc, char** argv) {
   if (a.files.empty() || a.files.size() > 2) throw EvalError("give EST and optionally GT (see --help)");
   if (a.detections.has_value() != a.gt_detections.has_value())
     throw EvalError("--detections and --gt-markers go together");
+  // An export onto one of the inputs would destroy it before (or while) it is read.
+  std::vector<fs::path> inputs(a.files.begin(), a.files.end());
+  for (const auto& p : {a.map, a.detections, a.gt_detections})
+    if (p) inputs.push_back(*p);
+  for (const auto& [flag, out] : {std::pair{"--export-tum", a.export_tum}, std::pair{"--export-gt-tum", a.export_gt_tum}}) {
+    if (!out) continue;
+    std::error_code ec;
+    const fs::path target = fs::weakly_canonical(*out, ec);
+    for (const fs::path& in : inputs)
+      if (!ec && target == fs::weakly_canonical(in, ec))
+        throw EvalError(std::string(flag) + " " + out->string() + " is an input of this run; give another file");
+  }
+  if (a.export_tum && a.export_gt_tum && fs::weakly_canonical(*a.export_tum) == fs::weakly_canonical(*a.export_gt_tum))
+    throw EvalError("--export-tum and --export-gt-tum name the same file " + a.export_tum->string());
   // IoU lies in [0, 1]; a threshold above 1 would silently match nothing.
   if (!(a.min_iou > 0.0 && a.min_iou <= 1.0))
     throw EvalError("--min-iou " + std::to_string(a.min_iou) + " is outside (0, 1]");

@@ -54,6 +54,15 @@ class CsvSink final : public Sink {
   }
 
   void configure(const Params& params, const StageContext&) override {
+    // Two of our files on one path would interleave their rows: refuse before opening any.
+    std::vector<std::pair<std::string, std::filesystem::path>> files = {{"path", params.get_path("path")}};
+    for (const char* key : {"detections_path", "gt_markers_path"})
+      if (params.has(key)) files.emplace_back(key, params.get_path(key));
+    for (std::size_t i = 0; i < files.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (std::filesystem::weakly_canonical(files[i].second) == std::filesystem::weakly_canonical(files[j].second))
+          throw ConfigError(files[i].first, "is the same file as '" + files[j].first + "' (" + files[i].second.string() +
+                                                "): give each its own file");
     poses_.open("path", params.get_path("path"));
     if (params.has("detections_path")) {
       detections_.open("detections_path", params.get_path("detections_path"));

@@ -91,3 +91,22 @@ TEST(CsvSink, UnwritablePathIsAConfigurationError) {
     EXPECT_NE(std::string(e.what()).find("cannot create /proc/no/such/dir/p.csv"), std::string::npos) << e.what();
   }
 }
+
+TEST(CsvSink, TwoOfItsFilesOnOnePathAreAConfigurationErrorAndNothingIsOpened) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "csv_same_path";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path p = dir / "p.csv";
+  { std::ofstream(p) << "earlier run\n"; }
+  try {
+    testkit::PluginHarness sink("plugin: csv\npath: " + p.string() + "\ndetections_path: " + (dir / "." / "p.csv").string(),
+                                PluginKind::kSink);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("detections_path: plugin 'csv': is the same file as 'path'"), std::string::npos)
+        << e.what();
+  }
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "earlier run") << "the earlier run's file must not be truncated";
+}

@@ -16,12 +16,45 @@ std::string location(const std::string& file, const YAML::Node& node) {
   return location(file, node.Mark());
 }
 
+namespace {
+
+// yaml-cpp keeps both entries of a repeated key and lookups see only one of them, so a typo'd
+// copy of a key would silently override or be overridden: every repeat is an error.
+void find_duplicate_keys(const YAML::Node& node, const std::string& file, std::vector<ConfigIssue>* issues,
+                         int depth = 0) {
+  if (depth > 64) return;  // the parser's own nesting limit is far below what a pipeline needs
+  if (node.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        const std::string key = kv.first.Scalar();
+        const auto first = std::find_if(seen.begin(), seen.end(), [&](const auto& p) { return p.first == key; });
+        if (first != seen.end())
+          issues->push_back({location(file, kv.first.Mark()), "",
+                             "duplicate key '" + key + "' (first at " + location(file, first->second) + ")"});
+        else
+          seen.emplace_back(key, kv.first.Mark());
+      }
+      find_duplicate_keys(kv.second, file, issues, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) find_duplicate_keys(item, file, issues, depth + 1);
+  }
+}
+
+}  // namespace
+
 YAML::Node load_yaml_text(const std::string& text, const std::string& display_name) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError({ConfigIssue{location(display_name, e.mark), "", "YAML syntax error: " + e.msg}});
   }
+  std::vector<ConfigIssue> issues;
+  find_duplicate_keys(root, display_name, &issues);
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+  return root;
 }
 
 YAML::Node load_yaml_file(const std::filesystem::path& file) {

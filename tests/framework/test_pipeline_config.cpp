@@ -105,3 +105,16 @@ TEST(PipelineConfig, DetectionOnlyPipelineNeedsNoCameraOrMap) {
   EXPECT_FALSE(c.solver);
   EXPECT_EQ(c.stages().size(), 3u);
 }
+
+TEST(PipelineConfig, ARepeatedKeyAnywhereIsAnErrorAtBothPlaces) {
+  try {
+    load_pipeline_text("source: {plugin: test_source}\nsource: {plugin: test_source, count: 3}\n"
+                       "sinks: [{plugin: csv, path: a.csv, path: b.csv}]\n",
+                       "dup.yaml", test::config_dir(), {}, registry());
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("dup.yaml:2:1: duplicate key 'source' (first at dup.yaml:1:1)"), std::string::npos) << m;
+    EXPECT_NE(m.find("dup.yaml:3:36: duplicate key 'path' (first at dup.yaml:3:23)"), std::string::npos) << m;
+  }
+}

@@ -161,7 +161,7 @@ TEST(SimSource, PresetsAndKnobsChangeTheImages) {
   const Frame sharp = run("duration_s: 3\nfps: 1\npreset: clean\nspeed: 1.0")[2];
   EXPECT_LT(sharpness(blurred.image), 0.8 * sharpness(sharp.image));
   // Grey output when asked.
-  EXPECT_EQ(run(at + "preset: clean\ncolor: false")[0].image.type(), CV_8UC1);
+  EXPECT_EQ(run("duration_s: 0.2\npreset: clean\ncolor: false")[0].image.type(), CV_8UC1);
 }
 
 TEST(SimSource, OccludersHideMarkersAndGroundTruthSaysHowMuch) {

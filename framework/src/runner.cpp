@@ -158,8 +158,8 @@ class SinksWork final : public StageWork {
   };
   SinksWork(const std::vector<StageConfig>& configs, std::vector<StagePtr<Sink>>& sinks, Progress& progress,
             Clock::time_point start)
-      : StageWork("sinks", "sinks"), configs_(configs), sinks_(sinks), progress_(progress), start_(start),
-        per_sink(sinks.size()) {}
+      : StageWork("sinks", "sinks"), per_sink(sinks.size()), configs_(configs), sinks_(sinks), progress_(progress),
+        start_(start) {}
   void process(ItemPtr item, Output&) override {
     const FrameResult& r = item->result;
     for (std::size_t i = 0; i < sinks_.size(); ++i) {
@@ -179,15 +179,13 @@ class SinksWork final : public StageWork {
   }
 
   Counters counters;
+  std::vector<Timings> per_sink;  // the time of each sink's write(), in sink order
 
  private:
   const std::vector<StageConfig>& configs_;
   std::vector<StagePtr<Sink>>& sinks_;
   Progress& progress_;
   Clock::time_point start_;
-
- public:
-  std::vector<Timings> per_sink;
 };
 
 // ---- making the stages -------------------------------------------------------------------

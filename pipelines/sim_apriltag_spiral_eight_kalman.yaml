@@ -5,7 +5,8 @@
 #   yolotag-run pipelines/sim_apriltag_spiral_eight_kalman.yaml --set filter.mode=smoother   # offline
 #   yolotag-run pipelines/sim_apriltag_spiral_eight_kalman.yaml --set filter.predict_ms=40   # for a controller
 # process_z ~ 0 is what the fit found on the sim's constant-altitude flights; on a drone that
-# changes altitude, set process_z to process_xy.
+# changes altitude use the closed-loop fit (pipelines/closed_loop/apriltag_kalman.yaml, fitted on
+# flights from take-off to landing). Ungated (the default): the pose covariance weighs the outliers.
 camera:
   calibration: config/bebop2_camera.yaml
   mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
@@ -20,7 +21,6 @@ filter:
   process_z: 1.22e-05
   process_yaw_deg: 102.3
   covariance_scale: 0.3294
-  gate_chi2: 18.47
 sinks:
   - plugin: csv
     path: ../out/sim_apriltag_spiral_eight_kalman/poses.csv

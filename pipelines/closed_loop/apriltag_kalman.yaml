@@ -21,15 +21,17 @@ detector:
 solver:
   plugin: epnp
 filter:
+  # Fitted by pipelines/closed_loop/tune_kalman.sh on closed-loop flights of seed 0 (both eights,
+  # take-off to landing); the open-loop fit of pipelines/ab/ (process_z 1.2e-5: the eights hold
+  # their altitude) cannot follow a take-off and makes the altitude loop oscillate (docs/filters.md).
   plugin: kalman
   mode: causal
   model: constant_velocity
-  process_xy: 0.1405
-  process_z: 1.22e-05
-  process_yaw_deg: 102.3
+  process_xy: 0.0725
+  process_z: 0.1204
+  process_yaw_deg: 100.7
   use_pose_covariance: true
-  covariance_scale: 0.3294
-  gate_chi2: 18.47
+  covariance_scale: 0.3009
   max_gap_s: 0.5
 sinks:
   # The controller comes first: the csv sink then writes the reference of the same frame.

@@ -53,9 +53,10 @@ class KalmanStage final : public Filter {
         .describe("measurement std of x, y, m, for poses without a covariance");
     s.add_double("sigma_z", 0.03).range(1e-9, 1e6).describe("the same for z, m");
     s.add_double("sigma_yaw_deg", 0.5).range(1e-9, 1e6).describe("the same for yaw, degrees");
-    s.add_double("gate_chi2", 18.47).range(0.0, 1e9)
+    s.add_double("gate_chi2", 0.0).range(0.0, 1e9)
         .describe("Mahalanobis gate on the innovation (chi-square, 4 dof; 18.47 = 0.1 % false "
-                  "rejections); 0 disables. A gated pose is output as the prediction, valid, "
+                  "rejections, the value to use when poses come without a covariance); 0, the "
+                  "default, disables it. A gated pose is output as the prediction, valid, "
                   "reason 'gated (...)'");
     s.add_int("max_gated", 3).range(1, 1000000)
         .describe("after this many consecutive gated poses the next one re-anchors the filter "

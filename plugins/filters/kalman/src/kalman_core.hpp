@@ -32,7 +32,7 @@ struct Options {
   // per axis x, y, z, yaw.
   std::array<double, kAxes> process_sigma{{0.5, 0.5, 0.5, 0.5}};
   // Chi-square threshold on the normalised innovation squared (4 dof); <= 0 disables gating.
-  double gate_chi2 = 18.47;  // P(chi2_4 > 18.47) = 0.001
+  double gate_chi2 = 0.0;  // off; 18.47: P(chi2_4 > 18.47) = 0.001
   // After this many consecutive gated measurements the next one re-anchors the filter: the
   // position restarts at the measurement, the velocity (and acceleration) estimates are kept with
   // their variance reset to the start prior. A run of gated poses is either a jump (a wrong

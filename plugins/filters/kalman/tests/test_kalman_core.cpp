@@ -215,6 +215,7 @@ TEST(KalmanCore, MistunedFilterFailsTheNisBound) {
 TEST(KalmanCore, GatingRejectsInjectedOutliers) {
   Options o;
   o.process_sigma = {0.5, 0.5, 0.3, 0.4};
+  o.gate_chi2 = 18.47;
   auto syn = simulate(o, some_r(), 900, 1.0 / 30.0, 3);
   std::vector<int> outliers;
   for (int i = 60; i < 900; i += 37) {
@@ -257,6 +258,7 @@ Measurement settle_at_constant_velocity(KalmanFilter& f) {
 
 TEST(KalmanCore, ConsecutiveGatedPosesReanchorKeepingTheVelocity) {
   Options o;
+  o.gate_chi2 = 18.47;
   o.max_consecutive_gated = 5;
   KalmanFilter f(o);
   Measurement m = settle_at_constant_velocity(f);

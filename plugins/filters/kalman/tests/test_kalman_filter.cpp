@@ -87,7 +87,7 @@ TEST(KalmanPlugin, CausalContractAndOwnCovariance) {
 TEST(KalmanPlugin, GatedPoseIsReportedValidWithThePrediction) {
   std::vector<double> tz;
   const auto in = flight(300, true, &tz);
-  const auto out = run_causal("plugin: kalman\nprocess_z: 0.3\n", in);
+  const auto out = run_causal("plugin: kalman\nprocess_z: 0.3\ngate_chi2: 18.47\n", in);
   int gated = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const bool outlier = i > 40 && i % 50 == 0;

@@ -3,7 +3,7 @@
 //
 //   yolotag-run P.yaml --set filter.plugin=kalman --set filter.record_path=/tmp/rec.csv
 //   build/bin/kalman_tune /tmp/rec.csv [/tmp/rec2.csv ...] [--model constant_velocity|constant_acceleration]
-//       [--gate 18.47] [--max-gap 0.5] [--no-pose-covariance] [--out block.yaml]
+//       [--gate 0] [--max-gap 0.5] [--no-pose-covariance] [--out block.yaml]
 //       [--gt POSES.csv ...] [--objective likelihood|ate]
 //
 // --gt (once per record, same order): the run's csv sink file with its gt_* columns, row i of
@@ -50,7 +50,7 @@ constexpr double kDeg = M_PI / 180.0;
 struct Fit {
   Model model = Model::kConstantVelocity;
   bool ate = false;  // objective: least ATE against ground truth instead of max likelihood
-  double gate = 18.47;     // written to the block; used for the ATE objective and the report
+  double gate = 0.0;       // written to the block; used for the ATE objective and the report
   double fit_gate = 0.0;   // clips the likelihood's NIS; 0: plain Gaussian likelihood
   double max_gap = 0.5;
   bool use_cov = true;

@@ -48,7 +48,11 @@ add_executable(yolotag-ab tools/yolotag_ab_main.cpp)
 target_link_libraries(yolotag-ab PRIVATE yolotag_eval yolotag_ab_lib yaml-cpp)
 yolotag_target_defaults(yolotag-ab)
 
-install(TARGETS yolotag-eval yolotag-ab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(yolotag-paired tools/yolotag_paired_main.cpp)
+target_link_libraries(yolotag-paired PRIVATE yolotag_eval)
+yolotag_target_defaults(yolotag-paired)
+
+install(TARGETS yolotag-eval yolotag-ab yolotag-paired RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Benchmark of the curve distances (not a test: run it by hand).
 find_package(benchmark QUIET)

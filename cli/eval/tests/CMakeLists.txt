@@ -38,8 +38,9 @@ target_link_libraries(test_eval_cli PRIVATE yolotag_eval yolotag_ab_lib GTest::g
 yolotag_target_defaults(test_eval_cli)
 target_compile_definitions(test_eval_cli PRIVATE
   YOLOTAG_EVAL_BIN="$<TARGET_FILE:yolotag-eval>" YOLOTAG_AB_BIN="$<TARGET_FILE:yolotag-ab>"
+  YOLOTAG_PAIRED_BIN="$<TARGET_FILE:yolotag-paired>"
   YOLOTAG_EVAL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(test_eval_cli yolotag-eval yolotag-ab)
+add_dependencies(test_eval_cli yolotag-eval yolotag-ab yolotag-paired)
 add_test(NAME eval.test_eval_cli COMMAND test_eval_cli)
 set_tests_properties(eval.test_eval_cli PROPERTIES TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

@@ -178,3 +178,35 @@ TEST(EvalCli, AnExportOntoItsOwnInputIsRefusedAndTheInputKept) {
   const std::string after((std::istreambuf_iterator<char>(after_in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(before, after);
 }
+
+// yolotag-paired: the bootstrap of yolotag-ab on per-frame errors from files.
+namespace {
+fs::path write_errors(const fs::path& dir, const std::string& name, double offset, int n) {
+  const fs::path p = dir / name;
+  std::ofstream f(p);
+  f << "# per-frame error, m\n";
+  // A slow wave plus a fixed offset: autocorrelated, as a flight's errors are.
+  for (int i = 0; i < n; ++i) f << 0.05 + offset + 0.02 * std::sin(i / 15.0) << "\n";
+  return p;
+}
+}  // namespace
+
+TEST(YolotagPaired, TellsADifferenceFromNoneAndRefusesUnpairedInput) {
+  const fs::path dir = temp_dir("paired");
+  const fs::path a = write_errors(dir, "a.txt", 0.0, 600), same = write_errors(dir, "same.txt", 0.0, 600),
+                 worse = write_errors(dir, "worse.txt", 0.01, 600), short_run = write_errors(dir, "short.txt", 0.0, 599);
+  Result r = run({YOLOTAG_PAIRED_BIN, "--a", a.string(), "--b", worse.string()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"significant\":true"), std::string::npos) << r.out;
+  r = run({YOLOTAG_PAIRED_BIN, "--a", a.string(), "--b", same.string()});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"significant\":false"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"diff\":0.0"), std::string::npos) << r.out;
+  r = run({YOLOTAG_PAIRED_BIN, "--a", a.string(), "--b", short_run.string()});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("short.txt has 599"), std::string::npos) << r.err;
+  std::ofstream(dir / "bad.txt") << "0.1\nnan\n";
+  r = run({YOLOTAG_PAIRED_BIN, "--a", a.string(), "--b", (dir / "bad.txt").string()});
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("bad.txt:2"), std::string::npos) << r.err;
+}

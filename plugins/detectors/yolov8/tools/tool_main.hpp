@@ -23,6 +23,17 @@ inline std::string option_value(int argc, char** argv, int* i, void (*usage)(con
   return argv[++*i];
 }
 
+// A detector to compare, as the benchmarks take it: --detector NAME=YAML (YAML: the detector's
+// block, e.g. '{plugin: apriltag, decimate: 1}').
+struct DetectorArg {
+  std::string name, yaml;
+};
+inline DetectorArg detector_arg(const std::string& value, void (*usage)(const std::string&)) {
+  const auto eq = value.find('=');
+  if (eq == std::string::npos || eq == 0) usage("--detector wants NAME=YAML, not '" + value + "'");
+  return {value.substr(0, eq), value.substr(eq + 1)};
+}
+
 template <class Fn>
 int run_reporting_errors(const char* tool, Fn&& fn) {
   try {

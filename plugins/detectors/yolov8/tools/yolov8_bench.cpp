@@ -41,14 +41,10 @@ using namespace yolotag;
 
 namespace {
 
-struct DetectorArg {
-  std::string name, yaml;
-};
-
 struct Options {
   fs::path pipeline, json;
   std::vector<Override> overrides;
-  std::vector<DetectorArg> detectors;
+  std::vector<tools::DetectorArg> detectors;
   std::size_t frames = 200;
   double min_visible = 1.0, min_side = 8.0;
   std::string label;
@@ -71,12 +67,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--min-side") o.min_side = std::stod(val());
     else if (a == "--json") o.json = val();
     else if (a == "--label") o.label = val();
-    else if (a == "--detector") {
-      const std::string v = val();
-      const auto eq = v.find('=');
-      if (eq == std::string::npos) usage("--detector wants NAME=YAML");
-      o.detectors.push_back({v.substr(0, eq), v.substr(eq + 1)});
-    } else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
+    else if (a == "--detector") o.detectors.push_back(tools::detector_arg(val(), usage));
+    else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
     else if (o.pipeline.empty()) o.pipeline = a;
     else usage("more than one pipeline file");
   }
@@ -135,7 +127,7 @@ int run(const Options& o) {
   // Every detector is configured first; then each frame goes through all of them in turn, so
   // that a busy machine slows them alike (timings are only comparable side by side).
   std::vector<StagePtr<Detector>> dets;
-  for (const DetectorArg& da : o.detectors) {
+  for (const tools::DetectorArg& da : o.detectors) {
     StageConfig sc = load_stage_text(da.yaml, PluginKind::kDetector, fs::current_path(), registry);
     sc.key_path = "detector " + da.name;
     dets.push_back(make_stage<Detector>(sc, env));
@@ -155,7 +147,7 @@ int run(const Options& o) {
   }
   for (std::size_t i = 0; i < dets.size(); ++i) {
     dets[i]->close();
-    const DetectorArg& da = o.detectors[i];
+    const tools::DetectorArg& da = o.detectors[i];
     const Score& sc = scores[i];
     eval::DetectionScoreOptions so;
     so.image_width = frames.front().image.cols;

@@ -42,14 +42,10 @@ using namespace yolotag;
 
 namespace {
 
-struct DetectorArg {
-  std::string name, yaml;
-};
-
 struct Options {
   fs::path set_dir, json;
   std::vector<std::string> families = {"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"};
-  std::vector<DetectorArg> detectors;
+  std::vector<tools::DetectorArg> detectors;
   std::string label;
 };
 
@@ -75,12 +71,8 @@ Options parse(int argc, char** argv) {
     if (a == "--families") o.families = split(val(), ',');
     else if (a == "--json") o.json = val();
     else if (a == "--label") o.label = val();
-    else if (a == "--detector") {
-      const std::string v = val();
-      const auto eq = v.find('=');
-      if (eq == std::string::npos) usage("--detector wants NAME=YAML");
-      o.detectors.push_back({v.substr(0, eq), v.substr(eq + 1)});
-    } else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
+    else if (a == "--detector") o.detectors.push_back(tools::detector_arg(val(), usage));
+    else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
     else if (o.set_dir.empty()) o.set_dir = a;
     else usage("more than one set folder");
   }
@@ -220,7 +212,7 @@ int run(const Options& o) {
   if (!o.json.empty()) json.open(o.json, std::ios::app);
   for (const std::string& family : o.families) {
     std::vector<StagePtr<Detector>> dets;
-    for (const DetectorArg& da : o.detectors) {
+    for (const tools::DetectorArg& da : o.detectors) {
       StageConfig sc = load_stage_text(with_family(da.yaml, family), PluginKind::kDetector, fs::current_path(), registry);
       sc.key_path = "detector " + da.name;
       dets.push_back(make_stage<Detector>(sc, env));

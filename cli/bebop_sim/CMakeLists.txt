@@ -44,6 +44,19 @@ if(YOLOTAG_BUILD_TESTS)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pipeline_over_loopback.sh ${CMAKE_BINARY_DIR}
                      ${PROJECT_SOURCE_DIR} yolov8 10)
     set_tests_properties(test_bebop_pipeline_yolov8 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    # The closed loop over the protocol (pipelines/closed_loop/bebop_sim_yolov8_butterworth.yaml,
+    # the controller sink with output: bebop): a quarter lap with a tracking bound, and the link
+    # dying in flight (the drone's failsafe, the run's error, its outputs kept).
+    if(TARGET yolotag_sink_controller)
+      add_test(NAME test_bebop_closed_loop
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/closed_loop_over_loopback.sh ${CMAKE_BINARY_DIR}
+                       ${PROJECT_SOURCE_DIR})
+      set_tests_properties(test_bebop_closed_loop PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE)
+      add_test(NAME test_bebop_link_loss_in_flight
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/link_loss_in_flight.sh ${CMAKE_BINARY_DIR}
+                       ${PROJECT_SOURCE_DIR})
+      set_tests_properties(test_bebop_link_loss_in_flight PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE)
+    endif()
   endif()
 
   # The link shared with a second stage: a scripted controller sink (a test-only plugin) flies

@@ -43,6 +43,10 @@ bool DroneLink::connected() const {
   return have_session_;
 }
 
+void DroneLink::cut() {
+  cut_ = true;  // seen by the loops within one wait (200 ms at most)
+}
+
 ControlInbox DroneLink::take_inbox() {
   std::lock_guard<std::mutex> l(mu_);
   ControlInbox in = inbox_;
@@ -56,6 +60,10 @@ ControlInbox DroneLink::take_inbox() {
 
 void DroneLink::discovery_loop() {
   while (running_) {
+    if (cut_) {  // no radio: a controller's discovery finds nobody (its connect times out)
+      std::this_thread::sleep_for(milliseconds(50));
+      continue;
+    }
     auto conn = discovery_->accept(milliseconds(200), &waker_);
     if (!conn) continue;
     std::string buf;
@@ -121,6 +129,10 @@ void DroneLink::receive_loop() {
   while (running_) {
     net::Endpoint from;
     auto d = c2d_->receive(milliseconds(20), &waker_, &from);
+    if (d && cut_) {
+      ++counters_.cut_dropped;  // sent into a dead radio
+      d.reset();
+    }
     if (d) {
       ++counters_.datagrams_in;
       bool ours;
@@ -367,7 +379,7 @@ void DroneLink::send_video(const std::vector<std::uint8_t>& annexb, double t, bo
 }
 
 void DroneLink::service_rtcp() {
-  if (!rtcp_) return;
+  if (!rtcp_ || cut_) return;
   // Receiver reports from the controller (its RR + SDES compound packets).
   net::Endpoint from;
   while (auto d = rtcp_->receive(milliseconds(0), nullptr, &from)) {
@@ -407,6 +419,10 @@ void DroneLink::service_rtcp() {
 
 void DroneLink::enqueue(bool rtp, const net::Endpoint& to, proto::Bytes data, double extra_delay_ms) {
   std::lock_guard<std::mutex> l(out_mu_);
+  if (cut_) {
+    ++counters_.cut_dropped;
+    return;
+  }
   std::uniform_real_distribution<double> u(0.0, 100.0);
   if (o_.loss_pct > 0 && u(rng_) < o_.loss_pct) {
     ++counters_.dropped;

@@ -54,7 +54,7 @@ struct ControlInbox {
 
 struct LinkCounters {
   std::atomic<std::uint64_t> sessions{0}, datagrams_in{0}, commands{0}, acks_sent{0}, retries{0}, sent{0}, dropped{0},
-      video_frames{0}, v1_acks{0}, rtcp_sender_reports{0}, rtcp_receiver_reports{0};
+      video_frames{0}, v1_acks{0}, rtcp_sender_reports{0}, rtcp_receiver_reports{0}, cut_dropped{0};
   // From the controller's newest receiver report (RTCP): what it says it lost.
   std::atomic<std::int64_t> rtcp_reported_lost{0};
   std::atomic<std::uint32_t> rtcp_reported_jitter{0};
@@ -71,6 +71,10 @@ class DroneLink {
   ControlInbox take_inbox();
   bool video_enabled() const { return video_enabled_; }
   bool connected() const;
+  // The radio dies for good (a test of the link-loss failsafe): nothing is received or sent
+  // from now on and discovery is not answered, while the flight model flies on.
+  void cut();
+  bool is_cut() const { return cut_; }
   // Sends one encoded access unit (Annex B) captured at drone time t (s): RTP or v1.
   void send_video(const std::vector<std::uint8_t>& annexb, double t, bool idr);
   void send_navdata(const proto::Bytes& command);  // buffer 127, best effort
@@ -108,6 +112,7 @@ class DroneLink {
   std::unique_ptr<net::UdpSocket> c2d_, rtp_, rtcp_;
   net::Waker waker_;
   std::atomic<bool> running_{false};
+  std::atomic<bool> cut_{false};
   std::vector<std::thread> threads_;
   std::function<void()> on_session_;
 

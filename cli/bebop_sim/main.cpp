@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -101,6 +102,7 @@ int main(int argc, char** argv) {
   std::string map = YOLOTAG_SOURCE_DIR "/pipelines/config/lab_wall_map.yaml";
   std::vector<double> mount_xyz = {0.09, 0, 0}, mount_rpy = {0, 0, 0}, start_xy = {2.84, 3.0};
   double duration_s = 0, fps = 30, speed = 0.4, start_yaw_deg = 90, physics_hz = 400;
+  double cut_link_s = 0, link_lost_land_s = 0;
   int idr_interval = 30, bitrate_kbps = 0, crf = 20;
   std::uint64_t seed = 0;
   bool no_arstream2 = false;
@@ -133,6 +135,12 @@ int main(int argc, char** argv) {
   app.add_option("--map", map, "landmark map YAML")->capture_default_str();
   app.add_option("--mount-xyz", mount_xyz, "camera position in the body frame")->expected(3);
   app.add_option("--mount-rpy-deg", mount_rpy, "camera rotation in the body frame")->expected(3);
+  app.add_option("--cut-link-s", cut_link_s, "this many seconds after the first take-off command the radio dies for good "
+                                             "(nothing in or out, discovery unanswered; 0: never)")
+      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
+  app.add_option("--link-lost-land-s", link_lost_land_s, "failsafe: airborne and nothing from the controller for this "
+                                                         "long: land (0: hover on, as a Bebop2 with no GPS fix)")
+      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   app.add_flag("--no-arstream2", no_arstream2, "announce no RTP ports: ARStream v1 video on buffer 125");
   CLI11_PARSE(app, argc, argv);
   lo.arstream2 = !no_arstream2;
@@ -225,6 +233,10 @@ int main(int argc, char** argv) {
     double next_frame = 0;
     FlightState last_state = FlightState::kLanded;
     bool forced_idr_pending = true;
+    std::optional<double> cut_at;       // drone time at which the radio dies (--cut-link-s)
+    bool link_lost_landing = false;     // the failsafe landing was started (once per silence)
+    std::optional<double> last_heard_t;  // drone time of the controller's newest datagram
+    std::uint64_t heard_count = 0;
     Eigen::Isometry3d prev_pose = quad.state().world_from_body();
 
     // The true state at drone time t (eights: the path; commands: the model).
@@ -256,6 +268,36 @@ int main(int argc, char** argv) {
       const double target = std::min(now, next_frame);
       // Commands in, then the model up to the next frame (or now).
       bebop::sim::ControlInbox in = link.take_inbox();
+      // Drone time throughout (t_phys): a starved simulator's clock runs slower than the wall's,
+      // and the frames, the truth CSV and the controller all live on the drone's.
+      if (in.take_off && cut_link_s > 0 && !cut_at) cut_at = t_phys + cut_link_s;
+      if (cut_at && t_phys >= *cut_at && !link.is_cut()) {
+        link.cut();
+        std::cerr << "yolotag-bebop-sim: radio link cut at t = " << t_phys << " s (--cut-link-s " << cut_link_s << ")"
+                  << std::endl;
+      }
+      const std::uint64_t heard = link.counters().datagrams_in;
+      if (heard != heard_count) {
+        heard_count = heard;
+        last_heard_t = t_phys;
+      }
+      // The drone's own link-loss failsafe. With no PCMD it hovers (below); a Bebop2 whose
+      // controller is gone starts its return home after its ReturnHomeDelay where it has a GPS fix
+      // and hovers on where it has none (indoors). --link-lost-land-s stands in for a drone set to
+      // come down: it lands where it is (the lab has no GPS, so no home to return to).
+      if (!eight && link_lost_land_s > 0 && last_heard_t) {
+        const double silence = t_phys - *last_heard_t;
+        const FlightState fs = quad.state().state;
+        const bool airborne = fs == FlightState::kHovering || fs == FlightState::kFlying || fs == FlightState::kTakingOff;
+        if (silence < link_lost_land_s) {
+          link_lost_landing = false;
+        } else if (airborne && !link_lost_landing) {
+          link_lost_landing = true;
+          quad.land();
+          std::cerr << "yolotag-bebop-sim: nothing from the controller for " << silence
+                    << " s while airborne: failsafe landing at t = " << t_phys << " s" << std::endl;
+        }
+      }
       if (in.take_off) quad.take_off();
       if (in.land) quad.land();
       if (in.emergency) quad.emergency();
@@ -405,7 +447,7 @@ int main(int argc, char** argv) {
               << c.video_frames << ", datagrams sent " << c.sent << ", dropped " << c.dropped << ", event retries "
               << c.retries << ", v1 acks " << c.v1_acks << ", rtcp sender reports " << c.rtcp_sender_reports
               << ", receiver reports " << c.rtcp_receiver_reports << " (last: lost " << c.rtcp_reported_lost
-              << ", jitter " << c.rtcp_reported_jitter << ")\n";
+              << ", jitter " << c.rtcp_reported_jitter << "), dropped by the cut link " << c.cut_dropped << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "yolotag-bebop-sim: " << e.what() << "\n";

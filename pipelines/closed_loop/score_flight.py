@@ -5,13 +5,21 @@ over the frames where the controller followed the reference, with yolotag-eval's
 flown path as the "estimate" and the reference as the "ground truth", no alignment. Beside it,
 the localisation error (estimate vs true pose) over the same frames.
 
-  score_flight.py POSES.csv [--controller-log LOG.csv] [--eval build/bin/yolotag-eval] [--json OUT.json]
+  score_flight.py POSES.csv [--controller-log LOG.csv] [--truth-csv TRUTH.csv] [--eval build/bin/yolotag-eval]
+                  [--json OUT.json]
+
+--truth-csv: the flown path is not in POSES.csv (a live source has no gt_* columns) but in
+yolotag-bebop-sim's truth CSV (t,x,y,z,yaw,...). Both carry the drone's clock: a frame's t is
+its RTP timestamp / 90 kHz and the simulator stamps each frame with the drone time it rendered
+it at, and it writes a truth row at every frame time; so each followed row takes the truth row
+of the same t (within 1 ms; otherwise linear interpolation between the 100 Hz rows around it).
 
 Prints one JSON object: tracking_{hausdorff,frechet,ate,max}_m (3-D), localisation_ate_m,
 frames_followed, failsafe (the controller's first event that is not part of the normal
 sequence, or null), completed (the reference was flown to its end).
 """
 import argparse
+import bisect
 import csv
 import json
 import math
@@ -29,12 +37,17 @@ def main():
     ap.add_argument("--controller-log")
     ap.add_argument("--eval", default=os.path.join(os.path.dirname(__file__), "../../build/bin/yolotag-eval"))
     ap.add_argument("--json")
+    ap.add_argument("--truth-csv")
     a = ap.parse_args()
     with open(a.poses) as f:
         rows = list(csv.DictReader(f))
     if not rows or "ref_x" not in rows[0]:
         sys.exit(f"{a.poses}: no ref_* columns (not a closed-loop run with a controller sink before the csv sink)")
     followed = [r for r in rows if r["ref_x"] != ""]
+    if a.truth_csv:
+        attach_truth(a.truth_csv, followed)
+    elif rows and "gt_x" not in rows[0]:
+        sys.exit(f"{a.poses}: no gt_* columns (a live source): give the flown path with --truth-csv")
     result = {"poses": a.poses, "frames_followed": len(followed)}
     if len(followed) >= 2:
         result.update(score(a, followed))
@@ -43,6 +56,32 @@ def main():
                   "localisation_ate_m", "localisation_availability"):
             result[k] = None
     finish(a, result)
+
+
+def attach_truth(path, followed):
+    """Sets gt_x, gt_y, gt_z, gt_yaw of each row from the truth CSV at the row's t."""
+    with open(path) as f:
+        truth = sorted(((float(r["t"]), r) for r in csv.DictReader(f)), key=lambda p: p[0])
+    if len(truth) < 2:
+        sys.exit(f"{path}: fewer than 2 truth rows")
+    times = [p[0] for p in truth]
+    for r in followed:
+        t = float(r["t"])
+        k = bisect.bisect_left(times, t)
+        near = [j for j in (k - 1, k) if 0 <= j < len(times)]
+        j = min(near, key=lambda j: abs(times[j] - t))
+        if abs(times[j] - t) <= 1e-3:
+            v = [float(truth[j][1][c]) for c in ("x", "y", "z", "yaw")]
+        elif 0 < k < len(times) and times[k] - times[k - 1] <= 0.05:
+            w = (t - times[k - 1]) / (times[k] - times[k - 1])
+            lo, hi = truth[k - 1][1], truth[k][1]
+            v = [(1 - w) * float(lo[c]) + w * float(hi[c]) for c in ("x", "y", "z")]
+            dyaw = math.remainder(float(hi["yaw"]) - float(lo["yaw"]), 2 * math.pi)
+            v.append(math.remainder(float(lo["yaw"]) + w * dyaw, 2 * math.pi))
+        else:
+            sys.exit(f"{path}: no truth near t = {t:.6f} s (its rows span {times[0]:.3f} .. {times[-1]:.3f} s); "
+                     "truth and poses must come from the same simulator run")
+        r["gt_x"], r["gt_y"], r["gt_z"], r["gt_yaw"] = (f"{x:.6f}" for x in v)
 
 
 def score(a, followed):

@@ -107,7 +107,7 @@ class ControllerSink final : public Sink {
     s.add_double_list("geofence_max", {6.10, 6.00, 2.44}).size(3).describe(
         "room corner with the largest coordinates (the sim's room_max)");
     s.add_double("geofence_margin", 0.3).range(0, 5).describe(
-        "an estimate closer than this to a wall or the ceiling (or below the floor): land");
+        "an estimate closer than this to a wall or the ceiling (or this far below the floor): land");
     s.add("log_path", ParamType::kPath).optional().describe(
         "CSV of every frame: frame,t,phase,action,flag,roll,pitch,yaw,gaz,ref_x,ref_y,ref_z,ref_yaw,event");
     return s;
@@ -148,9 +148,11 @@ class ControllerSink final : public Sink {
     q.landing_s = p.get_double("landing_s");
     const auto lo = p.get_double_list("geofence_min"), hi = p.get_double_list("geofence_max");
     const double margin = p.get_double("geofence_margin");
-    // The margin keeps the vehicle off the walls and the ceiling; the floor is where it takes off
-    // and lands, so only an estimate below the floor itself trips the fence there.
-    q.fence_min = Eigen::Vector3d(lo[0] + margin, lo[1] + margin, lo[2]);
+    // The margin keeps the vehicle off the walls and the ceiling. The floor is where it takes off
+    // and lands: standing there, its estimates scatter by millimetres either side of the floor, so
+    // at the bottom the margin lies below the floor and only an estimate that far under it (a
+    // wrong pose) trips the fence.
+    q.fence_min = Eigen::Vector3d(lo[0] + margin, lo[1] + margin, lo[2] - margin);
     q.fence_max = Eigen::Vector3d(hi[0], hi[1], hi[2]).array() - margin;
     if (((q.fence_max - q.fence_min).array() <= 0).any())
       throw ConfigError("geofence_margin", "leaves no room inside geofence_min .. geofence_max");

@@ -123,6 +123,7 @@ class BebopSource final : public Source {
       << ", \"acks_sent\": " << s.acks_sent << ", \"commands_sent\": " << s.commands_sent
       << ", \"pcmd_sent\": " << (command_link_ ? command_link_->pcmd_sent() : 0)
       << ", \"command_retries\": " << s.command_retries << ", \"commands_unacked\": " << s.commands_unacked
+      << ", \"video_reenables\": " << s.video_reenables
       << ", \"rtcp_sender_reports\": " << s.rtcp_sender_reports
       << ", \"rtcp_receiver_reports\": " << s.rtcp_receiver_reports << ", \"rtcp_malformed\": " << s.rtcp_malformed
       << ", \"rtcp_reported_lost\": " << s.rtcp_reported_lost << ", \"rtcp_reported_jitter\": " << s.rtcp_reported_jitter

@@ -1,6 +1,7 @@
 #include "flight_sequence.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace yolotag::control {
@@ -46,9 +47,24 @@ SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>
   const Phase before = phase_;
   if (!started_) {
     started_ = true;
-    last_pose_t_ = t;
+    last_pose_t_ = last_step_t_ = t;
     if (s_.arm) go(Phase::kTakingOff, t, "armed: take-off");
     else go(Phase::kDisarmed, t, "not armed (arm: false): hover only");
+  }
+  // No frame at all for longer than the pose timeout while steering: on a live vehicle the frames
+  // come over its link, so that is an outage, and the vehicle hovered meanwhile (its own
+  // failsafe, docs/control.md). The reference waits for the gap, as for a pose timeout, instead
+  // of having run on without the vehicle.
+  std::string gap_event;
+  const double gap = t - last_step_t_;
+  last_step_t_ = t;
+  if ((phase_ == Phase::kSettling || phase_ == Phase::kFlying) && gap > s_.pose_timeout_s) {
+    resume_ = phase_;
+    hover_start_ = t - gap;
+    gap_event = "no frame for " + std::to_string(std::lround(gap * 1000)) + " ms: hover";
+    const double kept = phase_start_;
+    go(Phase::kHover, t, gap_event);
+    phase_start_ = kept;
   }
   if (pose) last_pose_t_ = t;
   const double no_pose = t - last_pose_t_;
@@ -73,6 +89,7 @@ SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>
       const double kept = phase_start_;
       go(resume_, t, std::string("pose back: ") + to_string(resume_));
       if (resume_ == Phase::kSettling) phase_start_ = kept;  // the settle timeout keeps counting
+      if (!gap_event.empty()) event_ = gap_event + "; " + event_;  // both in this frame's log row
     }
   }
 
@@ -109,7 +126,7 @@ SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>
 
   SequenceStep out;
   out.phase = phase_;
-  out.transition = phase_ != before;
+  out.transition = phase_ != before || !gap_event.empty();  // a gap hovered and resumed in one frame
   switch (phase_) {
     case Phase::kTakingOff: out.action = VehicleAction::kTakeOff; break;
     case Phase::kLanding:

@@ -45,7 +45,7 @@ struct SequenceStep {
                                      // (neither: hover input, flag 0)
   double reference_time = 0.0;       // where on the reference (control only)
   bool following = false;            // on the reference: flying, or hovering out of flying
-  bool transition = false;           // the phase changed at this step (event() says why)
+  bool transition = false;           // the phase changed at this step, or a gap hovered and resumed (event() says why)
 };
 
 class FlightSequence {
@@ -71,6 +71,7 @@ class FlightSequence {
   bool started_ = false;
   double phase_start_ = 0.0;
   double last_pose_t_ = 0.0;
+  double last_step_t_ = 0.0;         // the previous frame's time (a gap in the frames)
   double settled_since_ = -1.0;
   double fly_start_ = 0.0;            // reference time = t - fly_start_
   double hover_start_ = 0.0;

@@ -107,3 +107,24 @@ TEST(ControllerBebopOutput, NoLinkInTheRunIsAnErrorAtTheFirstFrame) {
     EXPECT_NE(std::string(e.what()).find("no vehicle link to 127.0.0.1"), std::string::npos) << e.what();
   }
 }
+
+// A drone standing on the floor has estimates a few millimetres either side of it: arming it
+// there must take off, not trip the geofence (whose margin lies below the floor at the bottom);
+// an estimate a margin under the floor (a wrong pose) still lands it.
+TEST(ControllerBebopOutput, EstimatesJustBelowTheFloorDoNotTripTheGeofence) {
+  PluginHarness h("plugin: controller\noutput: bebop\nvehicle_address: 127.0.0.1\narm: true\n", PluginKind::kSink);
+  auto link = attach(h);
+  const Eigen::Vector3d floor(kStart.x(), kStart.y(), -0.004);
+  int k = 0;
+  for (; k < 30; ++k) h.write(at(k, floor));
+  {
+    std::lock_guard<std::mutex> l(link->m);
+    ASSERT_EQ(link->calls.size(), 1u);
+    EXPECT_EQ(link->calls.front(), "take_off");
+  }
+  h.write(at(k++, Eigen::Vector3d(kStart.x(), kStart.y(), -0.35)));  // 0.35 m under the floor
+  h.close();
+  std::lock_guard<std::mutex> l(link->m);
+  ASSERT_GE(link->calls.size(), 2u);
+  EXPECT_EQ(link->calls[1], "land");
+}

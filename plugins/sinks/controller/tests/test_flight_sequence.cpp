@@ -1,6 +1,7 @@
 // The safety sequence, every transition: disarmed never takes off; arm -> take-off -> settle
 // -> fly -> land -> landed; pose timeout -> hover (the reference waits) -> pose back resumes;
-// land timeout -> land; geofence -> land; settle timeout -> land; abort when airborne.
+// land timeout -> land; geofence -> land; settle timeout -> land; abort when airborne; a gap in
+// the frames (a link outage) -> the reference waits.
 #include <gtest/gtest.h>
 
 #include "flight_sequence.hpp"
@@ -101,6 +102,26 @@ TEST(FlightSequence, PoseTimeoutHoversTheReferenceWaitsAndPoseBackResumes) {
   EXPECT_EQ(st.phase, Phase::kFlying);
   EXPECT_TRUE(st.control);
   EXPECT_NEAR(st.reference_time, before.reference_time + 0.4, 0.25);
+}
+
+// No frame at all for longer than the pose timeout (a live link's outage: the frames come over
+// it) and then a frame with a pose: the reference waited for the gap instead of running on, and
+// the log row says both.
+TEST(FlightSequence, AGapInTheFramesMakesTheReferenceWait) {
+  FlightSequence s(armed(), 10.0);
+  double t = until(s, 0, Phase::kFlying, kAtStart);
+  for (int i = 0; i < 10; ++i, t += kDt) s.step(t, kAtStart);
+  const SequenceStep before = s.step(t, kAtStart);
+  t += 3.0;  // the link was down for 3 s
+  const SequenceStep st = s.step(t, kAtStart);
+  EXPECT_EQ(st.phase, Phase::kFlying);
+  EXPECT_TRUE(st.control);
+  EXPECT_TRUE(st.transition);
+  EXPECT_NEAR(st.reference_time, before.reference_time, 1e-9);  // not 3 s further on
+  EXPECT_NE(s.event().find("no frame for 3000 ms: hover; pose back: flying"), std::string::npos) << s.event();
+  // A gap shorter than the pose timeout is just a dropped frame or two: the reference runs on.
+  t += 0.2;
+  EXPECT_NEAR(s.step(t, kAtStart).reference_time, before.reference_time + 0.2, 1e-9);
 }
 
 TEST(FlightSequence, LandTimeoutLands) {

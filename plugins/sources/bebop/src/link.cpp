@@ -145,7 +145,7 @@ bool BebopLink::connect_once(std::string* error) {
   decoder_->reset();
   have_ts0_ = false;
   connected_ = true;
-  last_rx_ = last_video_rx_ = last_ping_ = Clock::now();
+  last_rx_ = last_video_rx_ = last_ping_ = last_video_enable_ = Clock::now();
   ++stats_.connects;
   send_command(proto::encode_u8_command(proto::cmd::kVideoEnable, 1), true);
   event("connected to " + disc.to_string() + " (c2d " + std::to_string(reply->c2d_port) + ", video " +
@@ -458,6 +458,15 @@ std::optional<VideoFrame> BebopLink::next_frame() {
     if (now - last_rx_ > milliseconds(o_.timeout_ms)) {
       lose_link("no datagram from " + o_.address + " for " + std::to_string(o_.timeout_ms) + " ms");
       continue;
+    }
+    // The drone answers but streams nothing: its VideoEnable may have been lost with all its
+    // retries (a starved or congested link). Ask again, once per timeout_ms (idempotent).
+    const auto video_quiet = milliseconds(o_.timeout_ms / 2);
+    if (now - last_video_rx_ > video_quiet && now - last_video_enable_ > video_quiet && now - last_rx_ < video_quiet) {
+      last_video_enable_ = now;
+      ++stats_.video_reenables;
+      event("no video for " + std::to_string(video_quiet.count()) + " ms while the drone answers: VideoEnable again");
+      send_command(proto::encode_u8_command(proto::cmd::kVideoEnable, 1), true);
     }
     // Sleep until either socket has a datagram, the waker fires, or the next timer is due.
     if (!any && ready_.empty()) net::wait_fds({video_->fd(), d2c_->fd(), rtcp_->fd()}, milliseconds(10), &waker_);

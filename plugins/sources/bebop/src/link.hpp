@@ -53,6 +53,7 @@ struct LinkStats {
   std::uint64_t connects = 0, link_losses = 0, discovery_failures = 0;
   std::uint64_t datagrams = 0, bad_datagrams = 0, events = 0, navdata = 0, acks_sent = 0;
   std::uint64_t commands_sent = 0, command_retries = 0, commands_unacked = 0;
+  std::uint64_t video_reenables = 0;  // VideoEnable sent again: the drone answered, no video came
   std::uint64_t pings_answered = 0, pongs = 0;
   double last_rtt_ms = 0;
   std::uint64_t frames_decoded = 0, decode_failures = 0;
@@ -138,6 +139,7 @@ class BebopLink {
   std::atomic<bool> connected_{false};
   bool just_reconnected_ = false;
   Clock::time_point last_rx_, last_video_rx_, last_ping_;
+  Clock::time_point last_video_enable_;  // the newest VideoEnable sent (the stream watchdog)
   std::mutex send_mu_;  // seq counters, pending acks and the socket for send_command()
   proto::SeqCounter seq_;
   std::vector<Pending> pending_;

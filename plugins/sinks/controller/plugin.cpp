@@ -212,7 +212,12 @@ class ControllerSink final : public Sink {
   void write(const FrameResult& r) override {
     std::optional<Eigen::Isometry3d> pose;
     if (r.pose && r.pose->valid) pose = r.pose->world_from_body;
-    const yc::ControllerOutput out = controller_->on_frame(r.frame.t, pose);
+    // A live source counts its link losses on every frame: one more than the previous frame's
+    // means the link was down in between (and the vehicle hovered on its own).
+    const bool link_restored = seen_frame_ && r.frame.link_losses > last_link_losses_;
+    seen_frame_ = true;
+    last_link_losses_ = r.frame.link_losses;
+    const yc::ControllerOutput out = controller_->on_frame(r.frame.t, pose, link_restored);
     output_->send(r.index, out.command);
     board_->publish(r.index, out.step.following ? std::optional<yt::ReferenceSample>(out.reference) : std::nullopt);
     last_t_ = r.frame.t;
@@ -263,6 +268,8 @@ class ControllerSink final : public Sink {
   std::ofstream log_;
   double last_t_ = 0.0;
   std::uint64_t next_index_ = 0;
+  bool seen_frame_ = false;
+  std::uint32_t last_link_losses_ = 0;
 };
 
 }  // namespace

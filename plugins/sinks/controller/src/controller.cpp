@@ -35,7 +35,7 @@ trajectory::ReferenceSample Controller::start() const {
   return hold;
 }
 
-ControllerOutput Controller::on_frame(double t, const std::optional<Eigen::Isometry3d>& pose) {
+ControllerOutput Controller::on_frame(double t, const std::optional<Eigen::Isometry3d>& pose, bool link_restored) {
   const double dt = last_t_ ? std::max(t - *last_t_, 0.0) : 0.0;
   last_t_ = t;
   std::optional<Eigen::Vector3d> position;
@@ -60,7 +60,7 @@ ControllerOutput Controller::on_frame(double t, const std::optional<Eigen::Isome
   }
 
   ControllerOutput out;
-  out.step = sequence_.step(t, position);
+  out.step = sequence_.step(t, position, link_restored);
   out.command.action = out.step.action;
   if (out.step.following) {
     out.reference = warp_.at(*raw_, out.step.reference_time);

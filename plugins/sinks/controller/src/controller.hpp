@@ -43,7 +43,8 @@ class Controller {
   // The reference is followed through a moving average of smoothing_s (ref_* shows the raw one).
   Controller(ControllerSettings settings, std::unique_ptr<trajectory::Reference> reference);
   // t: the frame's time (s); pose: the estimate of this frame, when valid.
-  ControllerOutput on_frame(double t, const std::optional<Eigen::Isometry3d>& pose);
+  // link_restored: see FlightSequence::step.
+  ControllerOutput on_frame(double t, const std::optional<Eigen::Isometry3d>& pose, bool link_restored = false);
   void abort(double t, const std::string& why) { sequence_.abort(t, why); }
   const FlightSequence& sequence() const { return sequence_; }
   trajectory::ReferenceSample start() const;

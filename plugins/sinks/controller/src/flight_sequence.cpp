@@ -43,7 +43,7 @@ void FlightSequence::abort(double t, const std::string& why) {
   if (airborne()) go(Phase::kLanding, t, why);
 }
 
-SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>& pose) {
+SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>& pose, bool link_restored) {
   const Phase before = phase_;
   if (!started_) {
     started_ = true;
@@ -51,17 +51,18 @@ SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>
     if (s_.arm) go(Phase::kTakingOff, t, "armed: take-off");
     else go(Phase::kDisarmed, t, "not armed (arm: false): hover only");
   }
-  // No frame at all for longer than the pose timeout while steering: on a live vehicle the frames
-  // come over its link, so that is an outage, and the vehicle hovered meanwhile (its own
-  // failsafe, docs/control.md). The reference waits for the gap, as for a pose timeout, instead
-  // of having run on without the vehicle.
+  // The link was down since the previous frame (frames come over it, so none came): with no
+  // PCMD the vehicle hovered where it was (its own failsafe, docs/control.md), so the
+  // reference waits for the outage, as for a pose timeout, instead of having run on without the
+  // vehicle. A gap in the frames with the link up is not this: the link kept sending the last
+  // input, and the vehicle kept flying it.
   std::string gap_event;
   const double gap = t - last_step_t_;
   last_step_t_ = t;
-  if ((phase_ == Phase::kSettling || phase_ == Phase::kFlying) && gap > s_.pose_timeout_s) {
+  if (link_restored && (phase_ == Phase::kSettling || phase_ == Phase::kFlying)) {
     resume_ = phase_;
     hover_start_ = t - gap;
-    gap_event = "no frame for " + std::to_string(std::lround(gap * 1000)) + " ms: hover";
+    gap_event = "link lost for " + std::to_string(std::lround(gap * 1000)) + " ms: hovered";
     const double kept = phase_start_;
     go(Phase::kHover, t, gap_event);
     phase_start_ = kept;
@@ -126,7 +127,7 @@ SequenceStep FlightSequence::step(double t, const std::optional<Eigen::Vector3d>
 
   SequenceStep out;
   out.phase = phase_;
-  out.transition = phase_ != before || !gap_event.empty();  // a gap hovered and resumed in one frame
+  out.transition = phase_ != before || !gap_event.empty();  // an outage hovered and resumed in one frame
   switch (phase_) {
     case Phase::kTakingOff: out.action = VehicleAction::kTakeOff; break;
     case Phase::kLanding:

@@ -53,7 +53,9 @@ class FlightSequence {
   // fly_duration: how long the fly phase lasts (reference time, without hover pauses).
   FlightSequence(SequenceSettings settings, double fly_duration);
   // pose: the estimated position when this frame has a valid pose.
-  SequenceStep step(double t, const std::optional<Eigen::Vector3d>& pose);
+  // link_restored: the vehicle's link was lost and is back since the previous frame (a live
+  // source's Frame::link_losses went up): the vehicle hovered meanwhile, so the reference waits.
+  SequenceStep step(double t, const std::optional<Eigen::Vector3d>& pose, bool link_restored = false);
   Phase phase() const { return phase_; }
   const std::string& event() const { return event_; }
   bool finished() const { return phase_ == Phase::kLanded; }
@@ -71,7 +73,7 @@ class FlightSequence {
   bool started_ = false;
   double phase_start_ = 0.0;
   double last_pose_t_ = 0.0;
-  double last_step_t_ = 0.0;         // the previous frame's time (a gap in the frames)
+  double last_step_t_ = 0.0;         // the previous frame's time (where a link outage began)
   double settled_since_ = -1.0;
   double fly_start_ = 0.0;            // reference time = t - fly_start_
   double hover_start_ = 0.0;

@@ -1,7 +1,7 @@
 // The safety sequence, every transition: disarmed never takes off; arm -> take-off -> settle
 // -> fly -> land -> landed; pose timeout -> hover (the reference waits) -> pose back resumes;
-// land timeout -> land; geofence -> land; settle timeout -> land; abort when airborne; a gap in
-// the frames (a link outage) -> the reference waits.
+// land timeout -> land; geofence -> land; settle timeout -> land; abort when airborne; a link
+// outage -> the reference waits.
 #include <gtest/gtest.h>
 
 #include "flight_sequence.hpp"
@@ -104,24 +104,28 @@ TEST(FlightSequence, PoseTimeoutHoversTheReferenceWaitsAndPoseBackResumes) {
   EXPECT_NEAR(st.reference_time, before.reference_time + 0.4, 0.25);
 }
 
-// No frame at all for longer than the pose timeout (a live link's outage: the frames come over
-// it) and then a frame with a pose: the reference waited for the gap instead of running on, and
-// the log row says both.
-TEST(FlightSequence, AGapInTheFramesMakesTheReferenceWait) {
-  FlightSequence s(armed(), 10.0);
+// The link was down for 3 s (a live source's link_losses went up) and is back with a pose: the
+// vehicle hovered meanwhile, so the reference waited for the outage instead of running on, and
+// the log row says both. The same gap with the link up (a stalled pipeline: the link kept
+// sending the last input) lets the reference run on.
+TEST(FlightSequence, ALinkOutageMakesTheReferenceWait) {
+  FlightSequence s(armed(), 20.0);
   double t = until(s, 0, Phase::kFlying, kAtStart);
   for (int i = 0; i < 10; ++i, t += kDt) s.step(t, kAtStart);
   const SequenceStep before = s.step(t, kAtStart);
-  t += 3.0;  // the link was down for 3 s
-  const SequenceStep st = s.step(t, kAtStart);
+  t += 3.0;
+  const SequenceStep st = s.step(t, kAtStart, /*link_restored=*/true);
   EXPECT_EQ(st.phase, Phase::kFlying);
   EXPECT_TRUE(st.control);
   EXPECT_TRUE(st.transition);
   EXPECT_NEAR(st.reference_time, before.reference_time, 1e-9);  // not 3 s further on
-  EXPECT_NE(s.event().find("no frame for 3000 ms: hover; pose back: flying"), std::string::npos) << s.event();
-  // A gap shorter than the pose timeout is just a dropped frame or two: the reference runs on.
-  t += 0.2;
-  EXPECT_NEAR(s.step(t, kAtStart).reference_time, before.reference_time + 0.2, 1e-9);
+  EXPECT_NE(s.event().find("link lost for 3000 ms: hovered; pose back: flying"), std::string::npos) << s.event();
+  t += kDt;
+  EXPECT_NEAR(s.step(t, kAtStart).reference_time, before.reference_time + kDt, 1e-9);
+  // A gap with the link up: the reference ran on.
+  const double ref = s.step(t += kDt, kAtStart).reference_time;
+  t += 0.25;
+  EXPECT_NEAR(s.step(t, kAtStart).reference_time, ref + 0.25, 1e-9);
 }
 
 TEST(FlightSequence, LandTimeoutLands) {

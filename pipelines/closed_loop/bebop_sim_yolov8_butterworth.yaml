@@ -34,8 +34,9 @@ sinks:
     vehicle_address: 127.0.0.1   # the source's address: its link is shared under it
     arm: true
     trajectory: spiral_eight
-    # The loop's latency: capture -> pose at the controller (decode, yolov8, EPnP: median about
-    # 30 ms here, more on a loaded machine) + the link's 40 Hz PCMD period (12 ms on average) +
+    # The loop's latency: capture -> pose at the controller (decode, yolov8, EPnP: median 15.6 ms
+    # on an idle machine, docs/bebop.md; 150 ms at load average 20-25) + the link's 40 Hz PCMD
+    # period (12.5 ms on average) +
     # the filter's group delay (45 ms) + the simulator's --video-latency-ms (run_bebop_loop.sh
     # passes 100 ms, so the loop's total is near the sim source's default 200 ms).
     latency_ms: 200

@@ -107,7 +107,7 @@ class ControllerSink final : public Sink {
     s.add_double_list("geofence_max", {6.10, 6.00, 2.44}).size(3).describe(
         "room corner with the largest coordinates (the sim's room_max)");
     s.add_double("geofence_margin", 0.3).range(0, 5).describe(
-        "an estimate closer than this to a wall or the ceiling (or below the floor): land");
+        "an estimate closer than this to a wall or the ceiling (or this far below the floor): land");
     s.add("log_path", ParamType::kPath).optional().describe(
         "CSV of every frame: frame,t,phase,action,flag,roll,pitch,yaw,gaz,ref_x,ref_y,ref_z,ref_yaw,event");
     return s;
@@ -148,9 +148,11 @@ class ControllerSink final : public Sink {
     q.landing_s = p.get_double("landing_s");
     const auto lo = p.get_double_list("geofence_min"), hi = p.get_double_list("geofence_max");
     const double margin = p.get_double("geofence_margin");
-    // The margin keeps the vehicle off the walls and the ceiling; the floor is where it takes off
-    // and lands, so only an estimate below the floor itself trips the fence there.
-    q.fence_min = Eigen::Vector3d(lo[0] + margin, lo[1] + margin, lo[2]);
+    // The margin keeps the vehicle off the walls and the ceiling. The floor is where it takes off
+    // and lands: standing there, its estimates scatter by millimetres either side of the floor, so
+    // at the bottom the margin lies below the floor and only an estimate that far under it (a
+    // wrong pose) trips the fence.
+    q.fence_min = Eigen::Vector3d(lo[0] + margin, lo[1] + margin, lo[2] - margin);
     q.fence_max = Eigen::Vector3d(hi[0], hi[1], hi[2]).array() - margin;
     if (((q.fence_max - q.fence_min).array() <= 0).any())
       throw ConfigError("geofence_margin", "leaves no room inside geofence_min .. geofence_max");
@@ -210,7 +212,12 @@ class ControllerSink final : public Sink {
   void write(const FrameResult& r) override {
     std::optional<Eigen::Isometry3d> pose;
     if (r.pose && r.pose->valid) pose = r.pose->world_from_body;
-    const yc::ControllerOutput out = controller_->on_frame(r.frame.t, pose);
+    // A live source counts its link losses on every frame: one more than the previous frame's
+    // means the link was down in between (and the vehicle hovered on its own).
+    const bool link_restored = seen_frame_ && r.frame.link_losses > last_link_losses_;
+    seen_frame_ = true;
+    last_link_losses_ = r.frame.link_losses;
+    const yc::ControllerOutput out = controller_->on_frame(r.frame.t, pose, link_restored);
     output_->send(r.index, out.command);
     board_->publish(r.index, out.step.following ? std::optional<yt::ReferenceSample>(out.reference) : std::nullopt);
     last_t_ = r.frame.t;
@@ -261,6 +268,8 @@ class ControllerSink final : public Sink {
   std::ofstream log_;
   double last_t_ = 0.0;
   std::uint64_t next_index_ = 0;
+  bool seen_frame_ = false;
+  std::uint32_t last_link_losses_ = 0;
 };
 
 }  // namespace

@@ -45,7 +45,7 @@ struct SequenceStep {
                                      // (neither: hover input, flag 0)
   double reference_time = 0.0;       // where on the reference (control only)
   bool following = false;            // on the reference: flying, or hovering out of flying
-  bool transition = false;           // the phase changed at this step (event() says why)
+  bool transition = false;           // the phase changed at this step, or a gap hovered and resumed (event() says why)
 };
 
 class FlightSequence {
@@ -53,7 +53,9 @@ class FlightSequence {
   // fly_duration: how long the fly phase lasts (reference time, without hover pauses).
   FlightSequence(SequenceSettings settings, double fly_duration);
   // pose: the estimated position when this frame has a valid pose.
-  SequenceStep step(double t, const std::optional<Eigen::Vector3d>& pose);
+  // link_restored: the vehicle's link was lost and is back since the previous frame (a live
+  // source's Frame::link_losses went up): the vehicle hovered meanwhile, so the reference waits.
+  SequenceStep step(double t, const std::optional<Eigen::Vector3d>& pose, bool link_restored = false);
   Phase phase() const { return phase_; }
   const std::string& event() const { return event_; }
   bool finished() const { return phase_ == Phase::kLanded; }
@@ -71,6 +73,7 @@ class FlightSequence {
   bool started_ = false;
   double phase_start_ = 0.0;
   double last_pose_t_ = 0.0;
+  double last_step_t_ = 0.0;         // the previous frame's time (where a link outage began)
   double settled_since_ = -1.0;
   double fly_start_ = 0.0;            // reference time = t - fly_start_
   double hover_start_ = 0.0;

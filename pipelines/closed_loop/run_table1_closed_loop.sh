@@ -23,7 +23,10 @@ if [ -n "${YOLOTAG_CL_PIPELINES:-}" ]; then
   read -r -a names <<<"$YOLOTAG_CL_PIPELINES"
 else
   names=()
-  for f in pipelines/closed_loop/*.yaml; do names+=("$(basename "$f" .yaml)"); done
+  # The sim-source flights only (bebop_sim_*.yaml flies yolotag-bebop-sim: run_bebop_loop.sh).
+  for f in pipelines/closed_loop/*.yaml; do
+    grep -q 'dynamics: closed_loop' "$f" && names+=("$(basename "$f" .yaml)")
+  done
 fi
 read -r -a trajectories <<<"${YOLOTAG_CL_TRAJECTORIES:-spiral_eight rect_eight}"
 read -r -a seeds <<<"${YOLOTAG_CL_SEEDS:-1 2 3}"
@@ -53,5 +56,5 @@ for name in "${names[@]}"; do
     done
   done
 done
-/usr/bin/python3 pipelines/closed_loop/make_table1_closed_loop.py "$OUT" >"$OUT/table1_closed_loop.md"
+/usr/bin/python3 pipelines/closed_loop/make_table1_closed_loop.py "$OUT" --paired "$BIN/yolotag-paired" >"$OUT/table1_closed_loop.md"
 cat "$OUT/table1_closed_loop.md"

@@ -38,6 +38,18 @@ const PredictedMarker* MarkerPrediction::find(int id) const {
   return nullptr;
 }
 
+bool agrees_with_prediction(int id, const std::array<cv::Point2d, 4>& corners, const MarkerPrediction& prediction) {
+  const PredictedMarker* m = prediction.find(id);
+  if (m == nullptr) return false;
+  const cv::Rect2d region(m->region);
+  for (const auto& c : corners) {
+    // Rect2d::contains is half-open; the region's last pixel column and row count as inside.
+    if (c.x < region.x || c.y < region.y || c.x > region.x + region.width - 1 || c.y > region.y + region.height - 1)
+      return false;
+  }
+  return true;
+}
+
 MarkerPrediction predict_markers(const MotionState& motion, double t, const CameraModel& camera,
                                  const LandmarkMap& map, const Eigen::Isometry3d& body_from_camera,
                                  const PredictionOptions& o) {

@@ -47,7 +47,8 @@ std::string RunStats::to_json() const {
     o << (i ? ", " : "") << "\"" << json_escape(s.stage) << "\": {\"plugin\": \"" << json_escape(s.plugin)
       << "\", \"items\": " << s.items << ", \"dropped\": " << s.dropped << ", \"median_ms\": "
       << num(s.median_ms) << ", \"p95_ms\": " << num(s.p95_ms) << ", \"mean_ms\": " << num(s.mean_ms)
-      << ", \"max_ms\": " << num(s.max_ms) << "}";
+      << ", \"max_ms\": " << num(s.max_ms) << ", \"cpu_s\": " << num(s.cpu_s)
+      << ", \"cpu_ms_per_item\": " << num(s.cpu_ms_per_item) << "}";
   }
   o << "}}\n";
   return o.str();
@@ -56,14 +57,16 @@ std::string RunStats::to_json() const {
 std::string RunStats::to_table() const {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %-14s %8s %8s %10s %10s %10s\n", "stage", "plugin", "items",
-                "dropped", "median ms", "p95 ms", "mean ms");
+  std::snprintf(line, sizeof line, "%-12s %-14s %8s %8s %10s %10s %10s %12s\n", "stage", "plugin", "items",
+                "dropped", "median ms", "p95 ms", "mean ms", "CPU ms/item");
   o << line;
+  double stage_cpu_s = 0;
   for (const auto& s : stages) {
-    std::snprintf(line, sizeof line, "%-12s %-14s %8llu %8llu %10.3f %10.3f %10.3f\n", s.stage.c_str(),
+    std::snprintf(line, sizeof line, "%-12s %-14s %8llu %8llu %10.3f %10.3f %10.3f %12.3f\n", s.stage.c_str(),
                   s.plugin.c_str(), static_cast<unsigned long long>(s.items),
-                  static_cast<unsigned long long>(s.dropped), s.median_ms, s.p95_ms, s.mean_ms);
+                  static_cast<unsigned long long>(s.dropped), s.median_ms, s.p95_ms, s.mean_ms, s.cpu_ms_per_item);
     o << line;
+    stage_cpu_s += s.cpu_s;
   }
   std::snprintf(line, sizeof line,
                 "%llu frames in %.2f s: %.1f FPS; %llu dropped; %llu detections; %llu valid poses; "
@@ -75,6 +78,12 @@ std::string RunStats::to_table() const {
   o << line;
   std::snprintf(line, sizeof line, "CPU %.2f s (all threads): %.2f ms per frame\n", cpu_s, cpu_ms_per_frame);
   o << line;
+  if (frames > 0) {
+    // The stages' own threads, and the rest: libraries' worker threads, queues, the runtime.
+    std::snprintf(line, sizeof line, "CPU per frame: %.2f ms in the stages' threads, %.2f ms in other threads\n",
+                  1000.0 * stage_cpu_s / frames, 1000.0 * (cpu_s - stage_cpu_s) / frames);
+    o << line;
+  }
   return o.str();
 }
 

@@ -74,10 +74,10 @@ class SourceWork final : public StageWork {
  public:
   SourceWork(const StageConfig& c, Source& source) : StageWork(c.key_path, c.plugin), source_(source) {}
   bool produce(Output& out) override {
-    const auto t0 = Clock::now();
+    const CallTimer call;
     std::optional<Frame> frame = source_.next();
     if (!frame) return false;
-    timings.add(ms_since(t0));
+    call.stop(timings);
     auto item = std::make_unique<Item>();
     item->result.index = index_++;
     item->result.frame = std::move(*frame);
@@ -104,7 +104,7 @@ class DetectorWork final : public StageWork {
     std::optional<MarkerPrediction> prediction;
     // Waiting for the previous frame's pose (offline) is not the detector's time.
     if (uses_prediction_ && feed_ != nullptr) prediction = feed_->for_frame(item->result.index, frame.t);
-    const auto t0 = Clock::now();
+    const CallTimer call;
     if (uses_prediction_) {
       if (!prediction) {
         prediction.emplace();
@@ -114,7 +114,7 @@ class DetectorWork final : public StageWork {
     } else {
       item->result.detections = detector_.detect(frame);
     }
-    timings.add(ms_since(t0));
+    call.stop(timings);
     out.push(std::move(item));
   }
 
@@ -130,9 +130,9 @@ class SolverWork final : public StageWork {
       : StageWork(c.key_path, c.plugin), solver_(s), has_filter_(has_filter), feed_(feed) {}
   void process(ItemPtr item, Output& out) override {
     FrameResult& r = item->result;
-    const auto t0 = Clock::now();
+    const CallTimer call;
     r.raw_pose = solver_.solve(r.frame, r.detections);
-    timings.add(ms_since(t0));
+    call.stop(timings);
     enforce_pose_rules(*r.raw_pose, stage() + " (" + plugin() + ")");
     if (!has_filter_) {
       r.pose = r.raw_pose;
@@ -154,9 +154,9 @@ class FilterWork final : public StageWork {
       : StageWork(c.key_path, c.plugin), filter_(f), feed_(feed) {}
   void process(ItemPtr item, Output& out) override {
     if (!item->result.raw_pose) throw StageError(stage(), "the filter got a frame without a pose (no solver?)");
-    const auto t0 = Clock::now();
+    const CallTimer call;
     std::vector<PoseEstimate> outs = filter_.push(*item->result.raw_pose);
-    timings.add(ms_since(t0));
+    call.stop(timings);
     if (feed_ != nullptr) {
       // This frame's own estimate came out at once when everything held is released.
       const bool at_once = !outs.empty() && outs.size() == held_.size() + 1;
@@ -207,13 +207,13 @@ class SinksWork final : public StageWork {
   void process(ItemPtr item, Output&) override {
     const FrameResult& r = item->result;
     for (std::size_t i = 0; i < sinks_.size(); ++i) {
-      const auto t0 = Clock::now();
+      const CallTimer call;
       try {
         sinks_[i]->write(r);
       } catch (...) {
         throw StageFailure{describe_current_exception(configs_[i].key_path, configs_[i].plugin)};
       }
-      per_sink[i].add(ms_since(t0));
+      call.stop(per_sink[i]);
     }
     ++counters.frames;
     counters.detections += r.detections.size();

@@ -1,6 +1,7 @@
 #include "stage_loop.hpp"
 
 #include <algorithm>
+#include <ctime>
 
 #include "yolotag/errors.hpp"
 
@@ -12,12 +13,20 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 StageStats Timings::stats(std::string stage, std::string plugin) const {
   StageStats s;
   s.stage = std::move(stage);
   s.plugin = std::move(plugin);
   s.items = ms.size();
+  s.cpu_s = cpu_s;
   if (ms.empty()) return s;
+  s.cpu_ms_per_item = 1000.0 * cpu_s / ms.size();
   std::vector<float> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   auto pct = [&](double p) { return double(sorted[std::min(sorted.size() - 1, std::size_t(p * (sorted.size() - 1) + 0.5))]); };

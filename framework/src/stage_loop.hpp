@@ -34,14 +34,27 @@ struct Item {
 using ItemPtr = std::unique_ptr<Item>;
 using Queue = BoundedQueue<ItemPtr>;
 
-// Durations of one stage's calls.
+// Durations of one stage's calls, and the CPU time its thread spent in them.
 struct Timings {
   std::vector<float> ms;
-  void add(double v) { ms.push_back(static_cast<float>(v)); }
+  double cpu_s = 0;
+  void add(double v, double cpu) {
+    ms.push_back(static_cast<float>(v));
+    cpu_s += cpu;
+  }
   StageStats stats(std::string stage, std::string plugin) const;
 };
 
 double ms_since(Clock::time_point t0);
+// CPU time of the calling thread so far, seconds.
+double thread_cpu_s();
+
+// One stage call, timed in wall-clock and in the thread's CPU time.
+struct CallTimer {
+  Clock::time_point t0 = Clock::now();
+  double cpu0 = thread_cpu_s();
+  void stop(Timings& t) const { t.add(ms_since(t0), thread_cpu_s() - cpu0); }
+};
 
 // A stage's downstream side. After push() returned false, downstream has stopped: stop too.
 class Output {

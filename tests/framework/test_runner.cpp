@@ -116,6 +116,30 @@ TEST(Runner, LiveSourceKeepsTheNewestFrameAndCountsDrops) {
   }
 }
 
+TEST(Runner, StatsGiveEachStagesThreadCpuTime) {
+  const fs::path dir = test::fresh_dir("runner_stage_cpu");
+  // The detector burns 2 ms of its thread's CPU per frame; the sink sleeps 2 ms (no CPU).
+  RunStats stats = run_pipeline(config(kChain, {Override::parse("source.count=100"),
+                                                Override::parse("sinks.0.path=" + (dir / "p.csv").string()),
+                                                Override::parse("sinks.0.detections_path=" + (dir / "d.csv").string()),
+                                                Override::parse("detector.busy_ms=2")}),
+                                RunOptions{});
+  EXPECT_EQ(stats.error, "");
+  ASSERT_EQ(stats.stages.size(), 5u);
+  const StageStats& det = stats.stages[1];
+  EXPECT_EQ(det.stage, "detector");
+  EXPECT_GE(det.cpu_ms_per_item, 2.0);
+  EXPECT_LT(det.cpu_ms_per_item, 4.0);
+  EXPECT_NEAR(det.cpu_s, det.cpu_ms_per_item * det.items / 1000.0, 1e-9);
+  double sum = 0;
+  for (const auto& s : stats.stages) sum += s.cpu_s;
+  EXPECT_LE(sum, stats.cpu_s + 1e-3) << "the stages' threads are part of the process";
+  EXPECT_LT(stats.stages[0].cpu_ms_per_item, 1.0) << "the test source does next to nothing";
+  const std::string json = stats.to_json();
+  EXPECT_NE(json.find("\"cpu_ms_per_item\": "), std::string::npos) << json;
+  EXPECT_NE(stats.to_table().find("ms in the stages' threads"), std::string::npos) << stats.to_table();
+}
+
 TEST(Runner, StatsNameEveryStageWithLatencies) {
   const fs::path dir = test::fresh_dir("runner_stats");
   RunStats stats = run_pipeline(config(kChain, {Override::parse("sinks.0.path=" + (dir / "p.csv").string()),

@@ -72,6 +72,13 @@ struct MotionState {
   Eigen::Vector4d rate = Eigen::Vector4d::Zero();  // m/s (x, y, z) and rad/s (yaw), world frame
 };
 
+// A decode a detector found while tracking counts only where it agrees with the prediction:
+// its id is a predicted marker and all four corners lie in that marker's region. Anything else
+// (an id the prediction does not expect there, a marker of the map seen where another one was
+// predicted) is dropped by the detector, never relabelled with the predicted id. The one rule
+// for every tracking detector.
+bool agrees_with_prediction(int id, const std::array<cv::Point2d, 4>& corners, const MarkerPrediction& prediction);
+
 // Projects every marker of `map` to time `t` from `motion` (pure; the rule itself).
 MarkerPrediction predict_markers(const MotionState& motion, double t, const CameraModel& camera,
                                  const LandmarkMap& map, const Eigen::Isometry3d& body_from_camera,

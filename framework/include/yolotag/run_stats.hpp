@@ -13,6 +13,11 @@ struct StageStats {
   std::uint64_t items = 0;    // items the stage handled
   std::uint64_t dropped = 0;  // live sources: frames replaced before downstream took them
   double median_ms = 0, p95_ms = 0, mean_ms = 0, max_ms = 0;  // time inside the stage call
+  // CPU time of the stage's own thread inside its calls (CLOCK_THREAD_CPUTIME_ID), in total and
+  // per item. Worker threads a library starts (OpenCV's, libapriltag's) are not in it: they
+  // count only in RunStats::cpu_s, whose remainder over the stages' sum is theirs and the
+  // runtime's.
+  double cpu_s = 0, cpu_ms_per_item = 0;
 };
 
 struct RunStats {

@@ -5,8 +5,13 @@
 // are ids (the lab model) keeps the network's class and keypoints; a class-agnostic model
 // (class = family) reads the code through the homography of the network's corners and keeps
 // the marker only when a code of the family matches; its id never comes from the class.
+// With `track: true` (map-guided tracking) the network runs on the whole frame only every
+// `full_every` frames or where the prediction is not enough (src/region_tracker.hpp); in the
+// frames between, the markers the runtime predicts are confirmed by decoding in their regions.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +25,7 @@
 #include "decode.hpp"
 #include "model_spec.hpp"
 #include "region_decoder.hpp"
+#include "region_tracker.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/families.hpp"
 #include "yolotag/detector.hpp"
@@ -87,10 +93,25 @@ class Yolov8Detector final : public Detector {
     s.add_int("code_max_hamming", 2).range(0, 3).describe(
         "bit errors accepted when reading the code through the network's corners");
     s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
+    s.add_bool("track", false).describe(
+        "map-guided tracking: the network on the whole frame only every full_every frames, where no prediction "
+        "is good, when a marker enters the view or a predicted one is not confirmed; in between, the predicted "
+        "markers confirmed by decoding in their regions (needs camera:, map: and a solver)");
+    s.add_int("full_every", 10).range(1, 100000).describe(
+        "track: the network runs on the whole frame at least every this many frames (1: every frame)");
+    s.add_double("track_search_px", 10.0).range(0, 1000).describe(
+        "track: where the code does not read through the predicted corners, libapriltag searches the predicted "
+        "box grown by decode_margin and by the prediction's uncertainty, at most this many pixels (0: all of it)");
+    s.add_double("track_min_side", 0.0).range(0, 400).describe(
+        "track: crops of markers smaller than this (px) are upscaled to it before libapriltag (0: never)");
     return s;
   }
 
   void configure(const Params& p, const StageContext& ctx) override {
+    track_ = p.get_bool("track");
+    if (track_ && (!ctx.camera || !ctx.map))
+      throw ConfigError("track", "is true, which needs the pipeline's 'camera:' and 'map:' (the prediction "
+                                 "projects the map's markers into the image)");
     const std::filesystem::path model =
         p.has("model") ? std::filesystem::path(p.get_path("model")) : std::filesystem::path(YOLOV8_SHIPPED_MODEL);
     std::filesystem::path meta = p.has("metadata") ? p.get_path("metadata") : yv::sidecar_path(model);
@@ -188,6 +209,30 @@ class Yolov8Detector final : public Detector {
     } catch (const std::exception& e) {
       throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
     }
+    track_reader_.reset();
+    tracker_.reset();
+    schedule_.reset();
+    counts_ = {};
+    if (track_) {
+      // In the frames between network runs the code is the only evidence: read through the
+      // predicted corners for every model (the lab model too), libapriltag where that fails.
+      try {
+        track_reader_ = std::make_unique<yolotag::apriltag::CodeReader>(
+            family, static_cast<int>(p.get_int("code_max_hamming")));
+      } catch (const std::exception& e) {
+        throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
+      }
+      if (!decoder_)
+        decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
+      yv::RegionTrackerOptions o;
+      o.decode_margin = decode_margin_;
+      o.decode_min_side = p.get_double("track_min_side");
+      o.search_px = p.get_double("track_search_px");
+      o.refine = refine_;
+      tracker_ = std::make_unique<yv::RegionTracker>(decoder_.get(), track_reader_.get(), o);
+      schedule_ = std::make_unique<yv::TrackSchedule>(static_cast<int>(p.get_int("full_every")));
+    }
+    decode_full_ = p.get_bool("decode");
     if (spec_.nc <= 0 && spec_.layout != yv::Layout::kRaw) {
       throw ConfigError("ids", "the number of classes is unknown: give ids (one per class) or a sidecar");
     }
@@ -230,7 +275,55 @@ class Yolov8Detector final : public Detector {
                                    "cannot be used with it");
   }
 
-  std::vector<Detection> detect(const Frame& frame) override {
+  bool wants_prediction() const override { return track_; }
+
+  std::vector<Detection> detect_with_prediction(const Frame& frame, const MarkerPrediction& prediction) override {
+    if (!track_ || frame.image.empty()) return detect(frame);
+    using Reason = yv::TrackSchedule::Reason;
+    Reason why = schedule_->before_regions(prediction);
+    cv::Mat grey;
+    if (why == Reason::kTrack) {
+      grey = grey_of(frame);
+      yv::RegionResult r = tracker_->confirm(grey, prediction);
+      counts_.dropped += static_cast<std::uint64_t>(r.dropped);
+      why = schedule_->after_regions(prediction, r);
+      if (why == Reason::kTrack) {
+        ++counts_.tracked;
+        counts_.by_code += static_cast<std::uint64_t>(r.by_code);
+        counts_.by_apriltag += static_cast<std::uint64_t>(r.by_apriltag);
+        schedule_->tracked(prediction, r);
+        return std::move(r.confirmed);
+      }
+    }
+    ++counts_.network[static_cast<int>(why)];
+    std::vector<Detection> found = detect_whole(frame, grey);
+    schedule_->network_ran(prediction, found);
+    return found;
+  }
+
+  void close() override {
+    if (track_ && schedule_) {
+      const auto& n = counts_.network;
+      using Reason = yv::TrackSchedule::Reason;
+      std::cerr << stage_ << " (yolov8): tracking: " << counts_.tracked << " frames decoded in the predicted regions only ("
+                << counts_.by_code << " markers by the code through the predicted corners, " << counts_.by_apriltag
+                << " by libapriltag in the region); the network on "
+                << n[int(Reason::kNoPrediction)] + n[int(Reason::kPeriodic)] + n[int(Reason::kEntering)] +
+                       n[int(Reason::kMiss)]
+                << " frames (" << n[int(Reason::kNoPrediction)] << " no good prediction, " << n[int(Reason::kPeriodic)]
+                << " every full_every, " << n[int(Reason::kEntering)] << " a marker entering, " << n[int(Reason::kMiss)]
+                << " a predicted marker not confirmed); " << counts_.dropped
+                << " decodes dropped (disagreeing with the prediction)\n";
+      schedule_.reset();
+    }
+  }
+
+  std::vector<Detection> detect(const Frame& frame) override { return detect_whole(frame, cv::Mat()); }
+
+ private:
+  // The network on the whole frame, then the hybrid's decoding of what it found. `grey`: the
+  // frame in grey when the caller has it already, else empty.
+  std::vector<Detection> detect_whole(const Frame& frame, cv::Mat grey) {
     if (frame.image.empty()) return {};
     cv::Mat bgr;
     if (frame.image.type() == CV_8UC3) bgr = frame.image;
@@ -244,11 +337,8 @@ class Yolov8Detector final : public Detector {
       throw StageError(stage_, std::string("inference failed: ") + e.what());
     }
     cands = yv::nms(std::move(cands), nms_iou_, true, max_det_ * 2);
-    cv::Mat grey;
-    if (decoder_ || refine_ || code_reader_) {
-      if (frame.image.type() == CV_8UC1) grey = frame.image;
-      else cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
-    }
+    if (grey.empty() && (decode_full_ || refine_ || code_reader_)) grey = grey_of(frame);
+    RegionDecoderRef decoder = decode_full_ ? decoder_.get() : nullptr;
 
     struct Item {
       Detection det;
@@ -265,14 +355,14 @@ class Yolov8Detector final : public Detector {
       d.confidence = c.score;
       d.box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
       d.id = spec_.class_agnostic ? -1 : class_to_id(c.cls);
-      if (decoder_) {
+      if (decoder) {
         // Class-aware NMS can leave boxes of two classes on one marker: once a marker has
         // decoded, a weaker box over it needs no second decode (it would be a duplicate).
         bool covered = false;
         for (const Item& k : items)
           covered = covered || (k.decoded && overlap(k.det.box, d.box) > duplicate_iou_);
         if (covered) continue;
-        if (auto m = decoder_->decode(grey, d.box, decode_margin_, decode_min_side_)) {
+        if (auto m = decoder->decode(grey, d.box, decode_margin_, decode_min_side_)) {
           if (!spec_.class_agnostic && !keep_unknown_ && !known_id(m->id)) continue;
           d.id = m->id;
           d.corners = m->corners;
@@ -281,7 +371,7 @@ class Yolov8Detector final : public Detector {
         }
       }
       if (!it.decoded) {
-        if (decoder_ && c.score < fallback_) continue;
+        if (decoder && c.score < fallback_) continue;
         if (spec_.class_agnostic && !code_reader_) continue;  // no id without a decode
         // A marker cut by the image edge never decodes, and the network's corners for it are
         // guesses: in the sim's flights, detections within 10 px of the border had corners
@@ -329,7 +419,17 @@ class Yolov8Detector final : public Detector {
     return out;
   }
 
- private:
+  using RegionDecoderRef = const yv::RegionDecoder*;
+
+  // The frame in grey (a view of it when it is grey already).
+  cv::Mat grey_of(const Frame& frame) const {
+    if (frame.image.type() == CV_8UC1) return frame.image;
+    if (frame.image.type() != CV_8UC3) throw StageError(stage_, "yolov8 expects CV_8UC3 BGR or CV_8UC1 images");
+    cv::Mat grey;
+    cv::cvtColor(frame.image, grey, cv::COLOR_BGR2GRAY);
+    return grey;
+  }
+
   static bool near_border(const cv::Rect2d& b, int width, int height, double margin) {
     return b.x < margin || b.y < margin || b.x + b.width > width - 1 - margin || b.y + b.height > height - 1 - margin;
   }
@@ -371,6 +471,16 @@ class Yolov8Detector final : public Detector {
   std::vector<std::string> out_names_;
   std::unique_ptr<yv::RegionDecoder> decoder_;
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
+  // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and
+  // when the network runs; what happened, printed at close.
+  std::unique_ptr<yolotag::apriltag::CodeReader> track_reader_;
+  std::unique_ptr<yv::RegionTracker> tracker_;
+  std::unique_ptr<yv::TrackSchedule> schedule_;
+  struct {
+    std::uint64_t tracked = 0, by_code = 0, by_apriltag = 0, dropped = 0;
+    std::uint64_t network[5] = {0, 0, 0, 0, 0};  // by TrackSchedule::Reason
+  } counts_;
+  bool track_ = false, decode_full_ = true;
   int target_class_ = -1;  // class-agnostic model: the class of the configured family
   std::string stage_;
   float confidence_ = 0.5f, nms_iou_ = 0.5f, duplicate_iou_ = 0.6f;
@@ -384,4 +494,4 @@ class Yolov8Detector final : public Detector {
 
 YOLOTAG_PLUGIN(Yolov8Detector, "yolov8", yolotag::PluginKind::kDetector, "1.0.0",
                "YOLOv8 ONNX marker detector (OpenCV DNN, CPU), with optional full-resolution decoding in each region",
-               yolotag::kNeedsNothing)
+               yolotag::kUsesPrediction)

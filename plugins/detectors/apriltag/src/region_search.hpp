@@ -1,7 +1,7 @@
 #pragma once
 // The apriltag detector's tracking mode (track: true): which crops of the frame it searches for
-// a prediction, and which decodes in them it accepts. The prediction itself (where markers must
-// appear) is the SDK's (yolotag/marker_prediction.hpp).
+// a prediction. The prediction itself (where markers must appear) and the rule which decodes
+// count are the SDK's (yolotag/marker_prediction.hpp).
 
 #include <array>
 #include <vector>
@@ -16,10 +16,7 @@ namespace yolotag::apriltag {
 // bounding box (a tag is never split between two crops, and no pixel is searched twice).
 std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction);
 
-// A decode found in a crop is accepted only when it agrees with the prediction: its id is a
-// predicted marker and all four corners lie in that marker's region. Anything else (an id the
-// prediction does not expect there, a tag of the map seen where another one was predicted) is
-// dropped, never relabelled with the predicted id.
-bool agrees_with_prediction(int id, const std::array<cv::Point2d, 4>& corners, const MarkerPrediction& prediction);
+// Which decodes in them it accepts: the SDK's rule (every tracking detector's).
+using yolotag::agrees_with_prediction;
 
 }  // namespace yolotag::apriltag

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Whole pipelines side by side on the same frames (issue: "the yolov8 pipeline at least as fast
-# as the apriltag decimate-1 pipeline on the same frames, while finding more markers"):
+# as the apriltag decimate-1 pipeline on the same frames, while finding more markers"), with the
+# replay protocol of cli/bench/replay_loop.sh:
 #   1. the sim renders held-out test flights (seeds 3000x, never used in training) into ROS
 #      bags, once: raw colour frames, camera_info, ground truth;
 #   2. each pipeline (pipelines/bench/replay_*.yaml: bag -> detector -> epnp -> butterworth ->
@@ -17,46 +18,10 @@ cd "$(dirname "$0")/../../../.."
 OUT=${1:-out/bench_pipelines}
 REPEAT=${2:-3}
 BIN=${YOLOTAG_BIN:-build/bin}
-mkdir -p "$OUT"
-flights=(paper:spiral_eight:30001 paper:rect_eight:30002 hard:spiral_eight:30003 hard:rect_eight:30004)
-pipes=(apriltag_d1 yolov8)
-
-for f in "${flights[@]}"; do
-  IFS=: read -r preset traj seed <<<"$f"
-  bag="$OUT/${preset}_${traj}.bag"
-  if [ ! -s "$bag" ]; then
-    echo "bench_pipelines: recording $bag" >&2
-    "$BIN/yolotag-run" pipelines/bench/record_flight.yaml --set source.preset="$preset" \
-      --set source.trajectory="$traj" --set source.seed="$seed" --set source.texture_seed="$seed" \
-      --set source.duration_s="${DURATION_S:-20}" --set sinks.0.path="$PWD/$bag" >/dev/null
-  fi
-done
-
+source cli/bench/replay_loop.sh
+bench_record "$OUT" "$BIN"
 results="$OUT/results.jsonl"
-: >"$results"
-for rep in $(seq 1 "$REPEAT"); do
-  for f in "${flights[@]}"; do
-    IFS=: read -r preset traj seed <<<"$f"
-    bag="$PWD/$OUT/${preset}_${traj}.bag"
-    for p in "${pipes[@]}"; do
-      run="$OUT/runs/$p/${preset}_${traj}_$rep"
-      mkdir -p "$run"
-      "$BIN/yolotag-run" "pipelines/bench/replay_$p.yaml" --set source.path="$bag" \
-        --set sinks.0.path="$PWD/$run/poses.csv" --stats-json "$run/stats.json" >/dev/null 2>"$run/stderr.txt"
-      "$BIN/yolotag-eval" "$run/poses.csv" --json >"$run/eval.json"
-      /usr/bin/python3 - "$p" "$preset" "$traj" "$rep" "$run" >>"$results" <<'PY'
-import json, sys
-p, preset, traj, rep, run = sys.argv[1:]
-s = json.load(open(run + "/stats.json")); e = json.load(open(run + "/eval.json"))
-print(json.dumps({"pipeline": p, "preset": preset, "trajectory": traj, "repeat": int(rep),
-                  "frames": s["frames"], "fps": s["fps"], "detections": s["detections"],
-                  "valid_poses": s["valid_poses"], "detector_median_ms": s["stages"]["detector"]["median_ms"],
-                  "ate_3d": e["ate_rmse_3d"], "availability": e["availability"]}))
-PY
-      echo "bench_pipelines: $p $preset $traj run $rep: $(tail -1 "$results")" >&2
-    done
-  done
-done
+bench_replay "$OUT" "$BIN" "$REPEAT" "$results" apriltag_d1 yolov8
 
 /usr/bin/python3 - "$results" <<'PY'
 import json, statistics, sys

@@ -15,7 +15,9 @@
 #       the machine's load falls on all of them alike); one JSON line per run into RESULTS
 #       (overwritten): FPS, CPU ms per frame (whole process) and per stage (each stage's
 #       thread), detections, valid poses, recall against the true corners, ATE against the
-#       bag's ground truth, and the tracking counts a detector printed at close.
+#       bag's ground truth, and the tracking counts a detector printed at close. BENCH_END
+#       (seconds, default: the whole bag): replay only the bag's first BENCH_END seconds
+#       (recall then counts the true markers of those frames only).
 BENCH_FLIGHTS=(paper:spiral_eight:30001 paper:rect_eight:30002 hard:spiral_eight:30003 hard:rect_eight:30004)
 
 bench_record() {
@@ -38,7 +40,8 @@ bench_record() {
 bench_replay() {
   local out=$1 bin=$2 repeat=$3 results=$4
   shift 4
-  local pipes=("$@") rep f preset traj seed bag p run
+  local pipes=("$@") rep f preset traj seed bag p run end=()
+  [ -n "${BENCH_END:-}" ] && end=(--set source.end="$BENCH_END")
   : >"$results"
   for rep in $(seq 1 "$repeat"); do
     for f in "${BENCH_FLIGHTS[@]}"; do
@@ -49,9 +52,12 @@ bench_replay() {
         mkdir -p "$run"
         "$bin/yolotag-run" "pipelines/bench/replay_$p.yaml" --set source.path="$bag" \
           --set sinks.0.path="$PWD/$run/poses.csv" --set sinks.0.detections_path="$PWD/$run/detections.csv" \
-          --stats-json "$run/stats.json" >/dev/null 2>"$run/stderr.txt"
+          "${end[@]}" --stats-json "$run/stats.json" >/dev/null 2>"$run/stderr.txt"
+        # The true corners of the frames replayed (frame numbers are the same from 0 on).
+        awk -F, -v n="$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["frames"])' "$run/stats.json")" \
+          'NR == 1 || $1 < n' "${bag%.bag}_gt_markers.csv" >"$run/gt_markers.csv"
         "$bin/yolotag-eval" "$run/poses.csv" --detections "$run/detections.csv" \
-          --gt-markers "${bag%.bag}_gt_markers.csv" --json >"$run/eval.json"
+          --gt-markers "$run/gt_markers.csv" --json >"$run/eval.json"
         /usr/bin/python3 - "$p" "$preset" "$traj" "$rep" "$run" >>"$results" <<'PY'
 import json, re, sys
 p, preset, traj, rep, run = sys.argv[1:]

@@ -5,6 +5,7 @@ add_library(yolotag SHARED
   src/errors.cpp
   src/geometry.cpp
   src/telemetry.cpp
+  src/commanded_acceleration.cpp
   src/params.cpp
   src/camera_model.cpp
   src/landmark_map.cpp

@@ -150,12 +150,15 @@ class SolverWork final : public StageWork {
 // Holds frames until the filter releases their estimates (every input comes out once, in order).
 class FilterWork final : public StageWork {
  public:
-  FilterWork(const StageConfig& c, Filter& f, PredictionFeed* feed)
-      : StageWork(c.key_path, c.plugin), filter_(f), feed_(feed) {}
+  FilterWork(const StageConfig& c, Filter& f, PredictionFeed* feed, bool live)
+      : StageWork(c.key_path, c.plugin), filter_(f), feed_(feed), live_(live) {}
   void process(ItemPtr item, Output& out) override {
     if (!item->result.raw_pose) throw StageError(stage(), "the filter got a frame without a pose (no solver?)");
     const auto t0 = Clock::now();
-    std::vector<PoseEstimate> outs = filter_.push(*item->result.raw_pose);
+    const Frame& frame = item->result.frame;
+    const FilterInput input{*item->result.raw_pose, item->result.index,
+                            frame.telemetry ? &*frame.telemetry : nullptr, live_, frame.received};
+    std::vector<PoseEstimate> outs = filter_.push_input(input);
     timings.add(ms_since(t0));
     if (feed_ != nullptr) {
       // This frame's own estimate came out at once when everything held is released.
@@ -189,6 +192,7 @@ class FilterWork final : public StageWork {
   }
   Filter& filter_;
   PredictionFeed* feed_;
+  bool live_ = false;
   std::deque<ItemPtr> held_;
 };
 
@@ -304,7 +308,7 @@ RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
     works.push_back(std::make_unique<DetectorWork>(*config.detector, *st.detector, uses_prediction, feed.get()));
   if (st.solver)
     works.push_back(std::make_unique<SolverWork>(*config.solver, *st.solver, st.filter != nullptr, feed.get()));
-  if (st.filter) works.push_back(std::make_unique<FilterWork>(*config.filter, *st.filter, feed.get()));
+  if (st.filter) works.push_back(std::make_unique<FilterWork>(*config.filter, *st.filter, feed.get(), live));
   auto sinks_work = std::make_unique<SinksWork>(config.sinks, st.sinks, progress, start);
   SinksWork* sinks = sinks_work.get();
   works.push_back(std::move(sinks_work));

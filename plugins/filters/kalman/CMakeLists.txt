@@ -3,7 +3,11 @@
 yolotag_add_plugin(kalman filter
   CORE_SOURCES src/kalman_core.cpp
   LIBRARIES Eigen3::Eigen
-  TESTS tests/test_kalman_core.cpp tests/test_kalman_filter.cpp)
+  TESTS tests/test_kalman_core.cpp tests/test_kalman_filter.cpp tests/test_kalman_inputs.cpp
+        tests/test_kalman_closed_loop.cpp
+  # The closed-loop test flies the sim through the controller with the commanded-acceleration input.
+  TEST_PLUGINS yolotag_source_sim yolotag_detector_apriltag yolotag_solver_pnp yolotag_sink_csv
+               yolotag_sink_controller)
 
 # Fits the noise parameters to one recorded run (record_path) and prints a filter YAML block.
 add_executable(kalman_tune tools/kalman_tune.cpp)

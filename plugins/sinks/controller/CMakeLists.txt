@@ -2,7 +2,7 @@
 # safety sequence) and steers the sim source's simulated Bebop2, or a Bebop2 over ROS 1
 # (bebop_autonomy's topics) where ROS 1 is built.
 set(_controller_sources src/pid.cpp src/control_law.cpp src/flight_sequence.cpp src/controller.cpp src/time_warp.cpp
-    src/smoothed_reference.cpp src/sim_output.cpp src/bebop_output.cpp)
+    src/smoothed_reference.cpp src/sim_output.cpp src/bebop_output.cpp src/commanded_acceleration.cpp)
 set(_controller_libs yolotag_trajectory yolotag_vehicle)
 if(YOLOTAG_ROS_FOUND)
   list(APPEND _controller_sources src/ros_output.cpp)

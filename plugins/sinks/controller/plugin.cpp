@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "command_output.hpp"
+#include "commanded_acceleration.hpp"
 #include "controller.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/plugin.hpp"
@@ -167,6 +168,12 @@ class ControllerSink final : public Sink {
     board_ = ctx.shared->get_or_create<yt::ReferenceBoard>(yt::kReferenceBoardName,
                                                            [] { return std::make_unique<yt::ReferenceBoard>(); });
     board_->set_producer(ctx.stage);
+    // For a filter that uses the commands as a known input (kalman control_input); the filter is
+    // configured after the sinks and finds the channel.
+    accel_channel_ = ctx.shared->get_or_create<CommandedAccelerationChannel>(
+        kCommandedAccelerationChannelName, [] { return std::make_unique<CommandedAccelerationChannel>(); });
+    accel_model_ = std::make_unique<yc::CommandedAccelerationModel>(
+        cs.limits.vehicle.max_tilt_deg, cs.gains.gravity, cs.gains.drag_per_s, cs.attitude_lead_s);
 #ifdef YOLOTAG_CONTROLLER_ROS
     if (p.get_string("output") == "ros") {
       yc::RosOutputSettings ros;
@@ -212,6 +219,7 @@ class ControllerSink final : public Sink {
     if (r.pose && r.pose->valid) pose = r.pose->world_from_body;
     const yc::ControllerOutput out = controller_->on_frame(r.frame.t, pose);
     output_->send(r.index, out.command);
+    publish_acceleration(r, out.command.input);
     board_->publish(r.index, out.step.following ? std::optional<yt::ReferenceSample>(out.reference) : std::nullopt);
     last_t_ = r.frame.t;
     next_index_ = r.index + 1;
@@ -254,7 +262,16 @@ class ControllerSink final : public Sink {
     }
   }
 
+  void publish_acceleration(const FrameResult& r, const vehicle::PilotInput& sent) {
+    if (r.pose && r.pose->valid) yaw_ = r.pose->xyz_yaw().yaw;
+    const double dt = r.index > 0 ? r.frame.t - last_t_ : 0.0;
+    accel_channel_->publish(r.index, accel_model_->on_command(sent, yaw_, dt));
+  }
+
   std::string stage_;
+  std::shared_ptr<CommandedAccelerationChannel> accel_channel_;
+  std::unique_ptr<yc::CommandedAccelerationModel> accel_model_;
+  double yaw_ = 0.0;
   std::unique_ptr<yc::Controller> controller_;
   std::unique_ptr<yc::CommandOutput> output_;
   std::shared_ptr<yt::ReferenceBoard> board_;

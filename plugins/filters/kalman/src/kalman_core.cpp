@@ -44,6 +44,37 @@ Eigen::MatrixXd KalmanFilter::transition(double dt) const {
   return f;
 }
 
+void KalmanFilter::transition_with_input(const std::vector<InputSegment>& input, Eigen::MatrixXd* f,
+                                         Eigen::VectorXd* b) const {
+  if (options_.model != Model::kConstantVelocity)
+    throw std::invalid_argument("a known input needs the constant-velocity model");
+  const int dim = options_.dim();
+  *f = Eigen::MatrixXd::Identity(dim, dim);
+  *b = Eigen::VectorXd::Zero(dim);
+  for (const InputSegment& seg : input) {
+    // Per axis [p, v]: exact over the segment for v' = u - d v (d = 0: p += v dt + u dt^2 / 2,
+    // v += u dt); the unknown axes (and yaw) keep the plain constant-velocity transition.
+    Eigen::MatrixXd fi = transition(seg.dt);
+    Eigen::VectorXd bi = Eigen::VectorXd::Zero(dim);
+    for (int k = 0; k < 3; ++k) {
+      if (!(k < 2 ? seg.xy : seg.z)) continue;
+      const double d = seg.drag_per_s, dt = seg.dt, u = seg.a(k);
+      double g1 = dt, bp = 0.5 * dt * dt, decay = 1.0;  // no drag
+      if (d > 1e-9) {
+        decay = std::exp(-d * dt);
+        g1 = (1.0 - decay) / d;  // integral of exp(-d s) over the segment
+        bp = (dt - g1) / d;
+      }
+      fi(2 * k, 2 * k + 1) = g1;
+      fi(2 * k + 1, 2 * k + 1) = decay;
+      bi(2 * k) = bp * u;
+      bi(2 * k + 1) = g1 * u;
+    }
+    *f = fi * *f;
+    *b = fi * *b + bi;
+  }
+}
+
 Eigen::MatrixXd KalmanFilter::process_noise(double dt) const {
   const int n = options_.order();
   Eigen::MatrixXd block(n, n);
@@ -130,8 +161,23 @@ const Step& KalmanFilter::push(const Measurement& m) {
   const double dt = m.t - last_.t;
   Step s;
   s.t = m.t;
-  s.f = transition(dt);
-  s.x_pred = s.f * last_.x;
+  if (m.input.empty()) {
+    s.f = transition(dt);
+    s.x_pred = s.f * last_.x;
+  } else {
+    double sum = 0.0;
+    for (const InputSegment& seg : m.input) {
+      if (!(seg.dt >= 0.0)) throw std::invalid_argument("an input segment has a negative duration");
+      sum += seg.dt;
+    }
+    if (std::abs(sum - dt) > 1e-6 * std::max(1.0, dt)) {
+      throw std::invalid_argument("the input segments last " + std::to_string(sum) +
+                                  " s; the interval since the last step is " + std::to_string(dt) + " s");
+    }
+    Eigen::VectorXd b;
+    transition_with_input(m.input, &s.f, &b);
+    s.x_pred = s.f * last_.x + b;
+  }
   s.p_pred = s.f * last_.p * s.f.transpose() + process_noise(dt);
   // H selects each axis' position; the yaw innovation is wrapped so the state's unwrapped yaw
   // follows a measurement crossing +-pi without a 2 pi step.
@@ -158,9 +204,34 @@ const Step& KalmanFilter::push(const Measurement& m) {
     for (int a = 0; a < kAxes; ++a) ikh.col(a * n) -= k.col(a);
     s.p = ikh * s.p_pred * ikh.transpose() + k * m.r * k.transpose();
     gated_run_ = 0;
+    if (m.has_velocity) update_velocity(m, &s);
   }
   last_ = std::move(s);
   return last_;
+}
+
+void KalmanFilter::update_velocity(const Measurement& m, Step* s) const {
+  // H selects the velocities of x, y and z; a second update on the position-updated state.
+  const int n = options_.order();
+  const int dim = options_.dim();
+  Eigen::Vector3d pred;
+  Eigen::MatrixXd pht(dim, 3);
+  Eigen::Matrix3d hph;
+  for (int a = 0; a < 3; ++a) {
+    pred(a) = s->x(a * n + 1);
+    pht.col(a) = s->p.col(a * n + 1);
+    for (int b = 0; b < 3; ++b) hph(a, b) = s->p(a * n + 1, b * n + 1);
+  }
+  const Eigen::Vector3d innovation = m.velocity - pred;
+  const Eigen::Matrix3d sv = hph + m.velocity_r;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(sv);
+  s->velocity_nis = innovation.dot(ldlt.solve(innovation));
+  const Eigen::MatrixXd k = ldlt.solve(pht.transpose()).transpose();
+  s->x += k * innovation;
+  Eigen::MatrixXd ikh = Eigen::MatrixXd::Identity(dim, dim);
+  for (int a = 0; a < 3; ++a) ikh.col(a * n + 1) -= k.col(a);
+  s->p = ikh * s->p * ikh.transpose() + k * m.velocity_r * k.transpose();
+  s->velocity_used = true;
 }
 
 void KalmanFilter::extrapolate(double dt, Eigen::VectorXd* x, Eigen::MatrixXd* p) const {

@@ -9,7 +9,10 @@
 // power spectral density q = sigma^2, integrated exactly over each step; it does not depend
 // on the frame rate, and over a gap it grows the covariance as the model says it should.
 // Measurement: the four positions, with a full 4x4 noise covariance (the pose's own, or a
-// configured diagonal).
+// configured diagonal); optionally also the velocity of x, y, z (a vehicle's telemetry).
+// Optional known input (constant velocity only): the acceleration of x, y, z over the interval
+// since the last step, piecewise constant (a controller's commanded acceleration), with a
+// linear drag on the axes it is known for: v' = u - drag v.
 
 #include <array>
 #include <string>
@@ -49,10 +52,26 @@ struct Options {
   int dim() const { return kAxes * order(); }
 };
 
+// The known acceleration over one piece of the interval between two steps.
+struct InputSegment {
+  double dt = 0.0;                             // s
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();  // m/s^2, x, y, z
+  bool xy = false, z = false;                   // which axes are known (the others: no input)
+  double drag_per_s = 0.0;                      // on the known axes
+};
+
 struct Measurement {
   double t = 0.0;
   Vector4 z = Vector4::Zero();  // x, y, z, yaw (yaw in (-pi, pi]; compared modulo 2 pi)
   Matrix4 r = Matrix4::Identity();
+  // Known input since the previous step, in time order; its durations add up to the interval
+  // (checked). Empty: none. Ignored at a (re)start.
+  std::vector<InputSegment> input;
+  // A velocity measurement of x, y, z (m/s) and its noise covariance, applied after the
+  // position update (sequentially: the noises are independent) on an update, not at a start.
+  bool has_velocity = false;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d velocity_r = Eigen::Matrix3d::Identity();
 };
 
 enum class StepKind { kStart, kUpdate, kGated };
@@ -67,6 +86,8 @@ struct Step {
   Vector4 innovation = Vector4::Zero();  // yaw wrapped
   Matrix4 s = Matrix4::Zero();           // innovation covariance
   double nis = 0.0;                      // innovation' S^-1 innovation (0 at a start)
+  bool velocity_used = false;            // a velocity measurement was applied
+  double velocity_nis = 0.0;             // its NIS (3 dof)
 };
 
 class KalmanFilter {
@@ -91,10 +112,15 @@ class KalmanFilter {
   Matrix4 position_covariance(const Eigen::MatrixXd& p) const;
 
   Eigen::MatrixXd transition(double dt) const;
+  // The transition over a known input's segments and the input's contribution to the state:
+  // x' = F x + b.
+  void transition_with_input(const std::vector<InputSegment>& input, Eigen::MatrixXd* f,
+                             Eigen::VectorXd* b) const;
   Eigen::MatrixXd process_noise(double dt) const;
 
  private:
   Step start(const Measurement& m, const Step* keep_derivatives = nullptr);
+  void update_velocity(const Measurement& m, Step* s) const;
 
   Options options_;
   bool started_ = false;

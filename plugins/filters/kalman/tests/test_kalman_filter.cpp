@@ -11,7 +11,10 @@
 #include <vector>
 
 #include "kalman_core.hpp"
+#include "yolotag/commanded_acceleration.hpp"
 #include "yolotag/errors.hpp"
+#include "yolotag/filter.hpp"
+#include "yolotag/make_stage.hpp"
 #include "yolotag/geometry.hpp"
 #include "yolotag/testkit.hpp"
 
@@ -219,4 +222,171 @@ TEST(KalmanPlugin, BadParametersNameTheKey) {
   expect_error("plugin: kalman\ngate_chi2: 0.5\n", "gate_chi2");
   expect_error("plugin: kalman\nmodel: constant_jerk\n", "model");
   expect_error("plugin: kalman\nprocess_z: -1\n", "process_z");
+}
+
+// --- Optional inputs: the controller's commanded acceleration, the telemetry velocity. ---
+
+namespace {
+
+// x = A sin(w t): a manoeuvre the low process noise of the closed-loop pipelines lags behind.
+constexpr double kA = 0.5, kW = 3.0;
+double truth_x(double t, double a = kA, double w = kW) { return a * std::sin(w * t); }
+double truth_vx(double t, double a = kA, double w = kW) { return a * w * std::cos(w * t); }
+
+std::vector<PoseEstimate> sine_flight(int n, double sigma, double a = kA, double w = kW) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g;
+  std::vector<PoseEstimate> in;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 30.0;
+    auto p = pose(t, truth_x(t, a, w) + sigma * g(rng), 2.0 + sigma * g(rng), 1.0 + sigma * g(rng), 0.0);
+    p.covariance = cov(sigma, sigma, 0.002);
+    in.push_back(p);
+  }
+  return in;
+}
+
+double rms_x_error(const std::vector<PoseEstimate>& out, std::size_t skip) {
+  double se = 0.0;
+  for (std::size_t i = skip; i < out.size(); ++i) {
+    const double e = out[i].world_from_body.translation().x() - truth_x(out[i].t);
+    se += e * e;
+  }
+  return std::sqrt(se / static_cast<double>(out.size() - skip));
+}
+
+const std::string kSlow = "plugin: kalman\nprocess_xy: 0.05\n";
+
+}  // namespace
+
+TEST(KalmanPlugin, CommandedAccelerationWithoutAControllerIsAConfigError) {
+  try {
+    PluginHarness h(kSlow + "control_input: commanded_acceleration\n", PluginKind::kFilter);
+    FAIL() << "configured without a controller";
+  } catch (const yolotag::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("control_input"), std::string::npos) << what;
+    EXPECT_NE(what.find("controller sink"), std::string::npos) << what;
+  }
+  auto store = std::make_shared<yolotag::SharedObjectStore>();
+  store->view_for("sinks.0", nullptr)
+      ->get_or_create<yolotag::CommandedAccelerationChannel>(yolotag::kCommandedAccelerationChannelName, [] {
+        return std::make_unique<yolotag::CommandedAccelerationChannel>();
+      });
+  yolotag::testkit::HarnessOptions o;
+  o.shared = store;
+  for (const std::string bad : {"model: constant_acceleration\n", "mode: smoother\n"}) {
+    EXPECT_THROW(PluginHarness(kSlow + "control_input: commanded_acceleration\n" + bad, PluginKind::kFilter, o),
+                 yolotag::ConfigError)
+        << bad;
+  }
+}
+
+TEST(KalmanPlugin, CommandedAccelerationRemovesTheLag) {
+  // The channel a controller sink would make, filled in advance with the acceleration of every
+  // frame interval (frame j's value is flown over the interval before frame j + delay).
+  const int n = 300, delay = 7;
+  const auto in = sine_flight(n, 0.003);
+  auto run = [&](bool with_input) {
+    auto store = std::make_shared<yolotag::SharedObjectStore>();
+    auto channel = store->view_for("sinks.0", nullptr)
+                       ->get_or_create<yolotag::CommandedAccelerationChannel>(
+                           yolotag::kCommandedAccelerationChannelName,
+                           [] { return std::make_unique<yolotag::CommandedAccelerationChannel>(); });
+    for (int j = 0; j < n; ++j) {
+      yolotag::CommandedAcceleration a;
+      const int i = j + delay;  // the interval (t_{i-1}, t_i]: its mean acceleration
+      a.world.x() = (truth_vx(i / 30.0) - truth_vx((i - 1) / 30.0)) * 30.0;
+      a.horizontal_valid = true;
+      channel->publish(static_cast<std::uint64_t>(j), a);
+    }
+    yolotag::testkit::HarnessOptions o;
+    o.shared = store;
+    PluginHarness h(kSlow + (with_input ? "control_input: commanded_acceleration\ncontrol_delay_frames: 7\n" : ""),
+                    PluginKind::kFilter, o);
+    auto out = h.filter_causal(in);  // push(): the run index is the count of pushes
+    h.close();
+    return out;
+  };
+  const auto with = run(true), without = run(false);
+  const double e_with = rms_x_error(with, 30), e_without = rms_x_error(without, 30);
+  EXPECT_LT(e_with, 0.4 * e_without) << "with " << e_with << " m, without " << e_without << " m";
+  EXPECT_LT(e_with, 0.004);
+  // Deterministic.
+  const auto again = run(true);
+  for (std::size_t i = 0; i < with.size(); ++i)
+    ASSERT_EQ(again[i].world_from_body.matrix(), with[i].world_from_body.matrix()) << i;
+}
+
+namespace {
+
+// Telemetry of a vehicle whose yaw reference ("north") is not the map's x: the map yaw of the
+// body is 90 deg (facing +y), the vehicle reports 30 deg (clockwise from its north).
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kMapYaw = 90.0 * kDeg, kNedYaw = 30.0 * kDeg;
+// A slow manoeuvre (0.2 m/s, 0.1 m/s^2) with 2 cm poses: what a far-away, few-marker view gives.
+constexpr double kSlowA = 0.4, kSlowW = 0.5;
+
+yolotag::VehicleTelemetry telemetry_of(const Eigen::Vector3d& v_world, int report) {
+  // world = Rz(map + ned) (n, -e, -d)  =>  (n, -e) = Rz(-(map + ned)) world.
+  const double c = std::cos(kMapYaw + kNedYaw), s = std::sin(kMapYaw + kNedYaw);
+  const double n = c * v_world.x() + s * v_world.y(), w = -s * v_world.x() + c * v_world.y();
+  yolotag::VehicleTelemetry tm;
+  tm.velocity_ned = Eigen::Vector3d(n, -w, -v_world.z());
+  tm.yaw = kNedYaw;
+  tm.received = std::chrono::steady_clock::time_point(std::chrono::milliseconds(200 * report));
+  return tm;
+}
+
+// A 5 Hz report at every 6th frame of a 30 Hz flight, or (repeat) on every frame until the next.
+std::vector<PoseEstimate> with_telemetry(const std::string& yaml, const std::vector<PoseEstimate>& in,
+                                         bool telemetry, bool repeat) {
+  PluginHarness h(yaml, PluginKind::kFilter);
+  auto& f = dynamic_cast<yolotag::Filter&>(h.stage());
+  std::vector<PoseEstimate> out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const int report = static_cast<int>(i / 6);
+    const double tr = report * 6 / 30.0;
+    const auto tm = telemetry_of(Eigen::Vector3d(truth_vx(tr, kSlowA, kSlowW), 0.0, 0.0), report);
+    // No report on the first frames: the filter starts there and uses none.
+    const bool has = telemetry && report >= 1 && (repeat || i % 6 == 0);
+    const yolotag::FilterInput input{in[i], i, has ? &tm : nullptr, false, std::nullopt};
+    auto got = f.push_input(input);
+    EXPECT_EQ(got.size(), 1u);
+    out.push_back(got[0]);
+  }
+  h.close();
+  return out;
+}
+
+}  // namespace
+
+TEST(KalmanPlugin, TelemetryVelocityInTheVehiclesOwnNedFrame) {
+  std::vector<PoseEstimate> in = sine_flight(300, 0.02, kSlowA, kSlowW);
+  for (auto& p : in) p.world_from_body.linear() = yolotag::rotation_from_rpy(0.0, 0.0, kMapYaw);
+  const std::string yaml =
+      "plugin: kalman\nprocess_xy: 0.2\nprocess_z: 0.2\nuse_telemetry_velocity: true\n"
+      "telemetry_velocity_sigma: 0.02\n";
+  const auto with = with_telemetry(yaml, in, true, false);
+  const auto without = with_telemetry(yaml, in, false, false);
+  auto velocity_rmse = [](const std::vector<PoseEstimate>& out) {
+    double se = 0.0;
+    for (std::size_t i = 30; i < out.size(); ++i) {
+      const Eigen::Vector3d truth(truth_vx(out[i].t, kSlowA, kSlowW), 0.0, 0.0);
+      se += (out[i].velocity->head<3>() - truth).squaredNorm();
+    }
+    return std::sqrt(se / static_cast<double>(out.size() - 30));
+  };
+  const double e_with = velocity_rmse(with), e_without = velocity_rmse(without);
+  // A wrong rotation (a sign, the NED z) would put the 1.5 m/s swings on the wrong axis.
+  EXPECT_LT(e_with, 0.6 * e_without) << "with " << e_with << " m/s, without " << e_without << " m/s";
+  EXPECT_LT(e_with, 0.03);
+  // One report is used once: repeating it on the frames until the next changes nothing.
+  const auto repeated = with_telemetry(yaml, in, true, true);
+  for (std::size_t i = 0; i < with.size(); ++i)
+    ASSERT_EQ(repeated[i].world_from_body.matrix(), with[i].world_from_body.matrix()) << i;
+  // Off by default.
+  const auto off = with_telemetry("plugin: kalman\nprocess_xy: 0.2\nprocess_z: 0.2\n", in, true, false);
+  for (std::size_t i = 0; i < off.size(); ++i)
+    ASSERT_EQ(off[i].world_from_body.matrix(), without[i].world_from_body.matrix()) << i;
 }

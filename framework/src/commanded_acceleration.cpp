@@ -1,0 +1,7 @@
+#include "yolotag/commanded_acceleration.hpp"
+
+namespace yolotag {
+
+CommandedAccelerationChannel::~CommandedAccelerationChannel() = default;
+
+}  // namespace yolotag

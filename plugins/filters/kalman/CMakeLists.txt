@@ -13,3 +13,8 @@ yolotag_add_plugin(kalman filter
 add_executable(kalman_tune tools/kalman_tune.cpp)
 target_link_libraries(kalman_tune PRIVATE yolotag_kalman_core yolotag_eval)
 yolotag_target_defaults(kalman_tune)
+
+if(YOLOTAG_BUILD_TESTS)
+  # Three short closed-loop flights (~22 s of CPU); generous for a loaded machine.
+  set_tests_properties(test_kalman_closed_loop PROPERTIES TIMEOUT 300)
+endif()

@@ -24,7 +24,7 @@
 namespace yolotag {
 
 // Bump on any change to the descriptor, the stage interfaces or the data types they pass.
-constexpr std::uint32_t kAbiVersion = 4;
+constexpr std::uint32_t kAbiVersion = 5;
 
 // What a stage needs from the pipeline's static world, and what a source can bring itself;
 // checked during validation and again when the stages are made (make_stage.hpp).

@@ -13,6 +13,7 @@ add_library(yolotag SHARED
   src/stage_context.cpp
   src/yaml_util.cpp
   src/plugin_library.cpp
+  src/plugin_probe.cpp
   src/plugin_registry.cpp
   src/output_file.cpp
   src/output_paths.cpp

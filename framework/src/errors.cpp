@@ -1,4 +1,5 @@
 #include "yolotag/errors.hpp"
+#include "yolotag/library_crash_error.hpp"
 
 #include <sstream>
 
@@ -8,6 +9,7 @@ Error::~Error() = default;
 ConfigError::~ConfigError() = default;
 PluginLoadError::~PluginLoadError() = default;
 LibraryOpenError::~LibraryOpenError() = default;
+LibraryCrashError::~LibraryCrashError() = default;
 MissingEntryPointError::~MissingEntryPointError() = default;
 AbiMismatchError::~AbiMismatchError() = default;
 UnknownKindError::~UnknownKindError() = default;

@@ -4,6 +4,9 @@
 
 #include <regex>
 
+#include "plugin_probe.hpp"
+#include "yolotag/library_crash_error.hpp"
+
 namespace yolotag {
 
 namespace {
@@ -25,7 +28,22 @@ void* open_handle(const std::string& path) {
 }
 }  // namespace
 
+namespace {
+// Set only in a probe process: the probe loads the file with open_all itself, unprobed.
+bool g_in_probe = false;
+}  // namespace
+
 std::vector<std::shared_ptr<PluginLibrary>> PluginLibrary::open_all(const std::filesystem::path& file) {
+  // A file loaded already ran its constructors here: nothing left to fear from loading it.
+  if (!g_in_probe && !detail::already_loaded(file)) {
+    const std::string failure = detail::probe_load(
+        [&] {
+          g_in_probe = true;
+          open_all(file);
+        },
+        detail::probe_timeout());
+    if (!failure.empty()) throw LibraryCrashError(file.string(), failure);
+  }
   const std::string path = file.string();
   // Each object owns one dlopen() reference (dlopen counts them), so the library stays loaded
   // while any of its plugins' objects lives. From here on every throw closes what was opened.

@@ -8,6 +8,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "yolotag/library_crash_error.hpp"
+
 namespace yolotag {
 
 namespace fs = std::filesystem;
@@ -41,6 +43,7 @@ std::string type_name(const PluginLoadError& e) {
   if (dynamic_cast<const DuplicatePluginError*>(&e)) return "DuplicatePluginError";
   if (dynamic_cast<const InvalidDescriptorError*>(&e)) return "InvalidDescriptorError";
   if (dynamic_cast<const LibraryOpenError*>(&e)) return "LibraryOpenError";
+  if (dynamic_cast<const LibraryCrashError*>(&e)) return "LibraryCrashError";
   return "PluginLoadError";
 }
 }  // namespace

@@ -18,9 +18,19 @@ test_module(wrong_class ${FIXTURE_DIR}/wrong_class fixtures/wrong_class.cpp)
 test_module(dup_a ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
 test_module(dup_b ${FIXTURE_DIR}/duplicate fixtures/duplicate.cpp)
 test_module(two_plugins ${FIXTURE_DIR}/two_plugins fixtures/two_plugins.cpp)
+# Libraries that kill their loader, one way each (fixtures/dies_on_load.cpp), all in one folder.
+set(dies_on_load_modules)
+foreach(way abort:1 segfault:2 exit:3 hang:4 schema_segfault:5)
+  string(REPLACE ":" ";" way ${way})
+  list(GET way 0 name)
+  list(GET way 1 code)
+  test_module(dies_on_load_${name} ${FIXTURE_DIR}/dies_on_load fixtures/dies_on_load.cpp)
+  target_compile_definitions(dies_on_load_${name} PRIVATE DIE_ON_LOAD=${code})
+  list(APPEND dies_on_load_modules dies_on_load_${name})
+endforeach()
 configure_file(fixtures/not_a_library.so.txt ${FIXTURE_DIR}/not_elf/not_a_library.so COPYONLY)
 set(test_modules test_source test_detector test_tracking_detector test_solver test_hold_filter test_null_sink test_feedback_sink
-    missing_entry abi_mismatch unknown_kind bad_name wrong_class dup_a dup_b two_plugins)
+    missing_entry abi_mismatch unknown_kind bad_name wrong_class dup_a dup_b two_plugins ${dies_on_load_modules})
 
 add_executable(framework_tests
   test_params.cpp

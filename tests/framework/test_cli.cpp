@@ -63,6 +63,38 @@ TEST(Cli, DescribeAndListPlugins) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// Issue 13: a plugin library whose constructor aborts took down even --validate. The libraries
+// that abort, segfault, call exit() or hang while loading are named; everything else works.
+TEST(Cli, APluginLibraryThatDiesWhileLoadingStopsNeitherValidateNorListNorARun) {
+  const fs::path dir = test::fresh_dir("cli_dies_on_load");
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 5}\nsinks: [{plugin: csv, path: out.csv}]\n");
+  const std::string dying = std::string(FIXTURE_DIR) + "/dies_on_load";
+  const std::string env = "YOLOTAG_PLUGIN_LOAD_TIMEOUT_S=1 ";
+  auto r = test::run_command(env + run_cmd("--plugin-path " + dying + " --list-plugins"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_abort.so: crashed while loading (SIGABRT)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_segfault.so: crashed while loading (SIGSEGV)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_exit.so: called exit(3) while loading"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_hang.so: hung while loading"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("yolotag_sink_csv.so"), std::string::npos) << "the good plugins are listed: " << r.output;
+  r = test::run_command(env + run_cmd("--plugin-path " + dying + " " + (dir / "p.yaml").string() + " --validate"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("count: 5"), std::string::npos) << r.output;
+  r = test::run_command(env + run_cmd("--plugin-path " + dying + " " + (dir / "p.yaml").string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::lines_of(test::read_file(dir / "out.csv")).size(), 6u) << r.output;
+
+  // One that would replace a plugin the pipeline needs stays an error, naming it and how it died.
+  const fs::path shadow = dir / "shadow";
+  fs::create_directories(shadow);
+  fs::copy_file(dying + "/dies_on_load_abort.so", shadow / "yolotag_sink_csv.so");
+  r = test::run_command(run_cmd("--plugin-path " + shadow.string() + " " + (dir / "p.yaml").string() + " --validate"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("plugin 'csv': " + (shadow / "yolotag_sink_csv.so").string() + " failed to load"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("crashed while loading (SIGABRT)"), std::string::npos) << r.output;
+}
+
 TEST(Cli, RuntimeErrorExitsOneAndKeepsRows) {
   const fs::path dir = test::fresh_dir("cli_runtime_error");
   test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 100, fail_at: 40}\nsinks: [{plugin: csv, path: out.csv}]\n");

@@ -3,7 +3,11 @@
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdlib>
+
 #include "test_util.hpp"
+#include "yolotag/library_crash_error.hpp"
 #include "yolotag/plugin_library.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/detector.hpp"
@@ -206,4 +210,70 @@ TEST(PluginLoader, ABrokenLibraryShadowingAPluginIsAnErrorNotASilentFallBack) {
   PluginRegistry later;
   later.scan({TEST_PLUGIN_DIR, dir});
   EXPECT_NO_THROW(later.get(PluginKind::kSource, "test_source"));
+}
+
+// ---- issue 13: a library that kills whoever loads it (constructor aborts, segfaults, calls
+// exit(), hangs; schema() segfaults) is found in a probe process, never in the caller. Before
+// the probe, each of these took the test binary down (and `--validate` with it).
+namespace {
+std::string dies_on_load(const std::string& way) {
+  return fixture("dies_on_load", "dies_on_load_" + way + ".so");
+}
+// The hanging library costs the probe's whole time limit: keep it short here.
+struct ShortProbeTimeout {
+  ShortProbeTimeout() { setenv("YOLOTAG_PLUGIN_LOAD_TIMEOUT_S", "1", 1); }
+  ~ShortProbeTimeout() { unsetenv("YOLOTAG_PLUGIN_LOAD_TIMEOUT_S"); }
+};
+}  // namespace
+
+TEST(PluginLoader, ALibraryThatDiesWhileLoadingIsAnErrorNamingTheFileAndHow) {
+  ShortProbeTimeout short_timeout;
+  const std::pair<const char*, const char*> cases[] = {
+      {"abort", "crashed while loading (SIGABRT); its last output: dies_on_load: assertion failed in the constructor"},
+      {"segfault", "crashed while loading (SIGSEGV)"},
+      {"exit", "called exit(3) while loading"},
+      {"hang", "hung while loading: no answer within 1 s (killed"},
+      {"schema_segfault", "crashed while loading (SIGSEGV)"},
+  };
+  for (const auto& [way, how] : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string m = expect_load_error<LibraryCrashError>(dies_on_load(way));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_NE(m.find(dies_on_load(way) + ": " + how), std::string::npos) << way << ": " << m;
+    EXPECT_LT(s, 10.0) << way << ": the probe must end within its limit";
+    // Never loaded into this process, so nothing of it can run here later.
+    EXPECT_EQ(dlopen(dies_on_load(way).c_str(), RTLD_NOW | RTLD_NOLOAD), nullptr) << way;
+  }
+}
+
+TEST(PluginLoader, LibrariesThatDieWhileLoadingLeaveTheOthersWorking) {
+  ShortProbeTimeout short_timeout;
+  PluginRegistry r;
+  r.scan({std::string(FIXTURE_DIR) + "/dies_on_load", TEST_PLUGIN_DIR});
+  ASSERT_EQ(r.failures().size(), 5u);
+  for (const auto& f : r.failures()) {
+    EXPECT_EQ(f.type, "LibraryCrashError") << f.error;
+    EXPECT_NE(f.error.find(f.file.string()), std::string::npos) << f.error;
+  }
+  EXPECT_NO_THROW(r.get(PluginKind::kSource, "test_source"));
+  EXPECT_NO_THROW(r.get(PluginKind::kSink, "test_null_sink"));
+  auto sink = r.get(PluginKind::kSink, "test_null_sink")->create_as<Sink>();
+  EXPECT_NE(sink, nullptr);
+}
+
+TEST(PluginLoader, ALibraryThatDiesWhileLoadingAndShadowsAPluginIsAnError) {
+  const fs::path dir = test::fresh_dir("dying_shadow");
+  fs::copy_file(dies_on_load("abort"), dir / "yolotag_source_test_source.so");
+  PluginRegistry r;
+  r.scan({dir, TEST_PLUGIN_DIR});
+  try {
+    r.get(PluginKind::kSource, "test_source");
+    FAIL() << "the crashing replacement was ignored silently";
+  } catch (const UnknownPluginError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("plugin 'test_source': " + (dir / "yolotag_source_test_source.so").string() + " failed to load"),
+              std::string::npos) << m;
+    EXPECT_NE(m.find("crashed while loading (SIGABRT)"), std::string::npos) << m;
+  }
+  EXPECT_NO_THROW(r.get(PluginKind::kDetector, "test_detector"));
 }

@@ -1,0 +1,34 @@
+#pragma once
+// Loading a plugin library runs code nobody has checked: its static constructors (and those of
+// the libraries it pulls in), its descriptor function, its schema(). If that code aborts,
+// segfaults, calls exit() or never returns, it does so inside the caller, so one broken library
+// in a plugin folder would take down every command that scans the folder (--validate and
+// --list-plugins included). probe_load() runs the load first in a forked child and says how the
+// child ended; only a library whose probe came back is loaded into the caller.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace yolotag::detail {
+
+// Runs `load` (which dlopen()s a library and reads its descriptors) in a forked child, with the
+// child's stdout discarded and its stderr kept (the tail goes into the message). Returns ""
+// when `load` returned or threw in the child (an ordinary load error the caller meets again
+// when it loads the file itself), else why the child did not come back, e.g.
+// "crashed while loading (SIGABRT); its last output: ...", "called exit(3) while loading",
+// "hung while loading: no answer within 30 s (killed)".
+// Fork-based: call it while the process has one thread (the CLI and the tests scan before any
+// stage starts); with other threads running, the child may block on a lock one of them held
+// at the fork, which ends as a "hung" report after `timeout`, never as a hang of the caller.
+std::string probe_load(const std::function<void()>& load, std::chrono::milliseconds timeout);
+
+// The probe's time limit: $YOLOTAG_PLUGIN_LOAD_TIMEOUT_S seconds if set (> 0), else 30 s.
+std::chrono::milliseconds probe_timeout();
+
+// True when `file` is already loaded in this process (its constructors ran here already, so
+// a probe would learn nothing and is skipped).
+bool already_loaded(const std::filesystem::path& file);
+
+}  // namespace yolotag::detail

@@ -29,19 +29,25 @@ void* open_handle(const std::string& path) {
 }  // namespace
 
 namespace {
-// Set only in a probe process: the probe loads the file with open_all itself, unprobed.
-bool g_in_probe = false;
+thread_local int g_skip_probe = 0;
 }  // namespace
+
+namespace detail {
+SkipProbe::SkipProbe() { ++g_skip_probe; }
+SkipProbe::~SkipProbe() { --g_skip_probe; }
+bool SkipProbe::active() { return g_skip_probe > 0; }
+}  // namespace detail
 
 std::vector<std::shared_ptr<PluginLibrary>> PluginLibrary::open_all(const std::filesystem::path& file) {
   // A file loaded already ran its constructors here: nothing left to fear from loading it.
-  if (!g_in_probe && !detail::already_loaded(file)) {
-    const std::string failure = detail::probe_load(
-        [&] {
-          g_in_probe = true;
+  if (!detail::SkipProbe::active() && !detail::already_loaded(file)) {
+    const std::string failure = detail::probe_each(
+        1,
+        [&](std::size_t) {
+          detail::SkipProbe in_the_probe;
           open_all(file);
         },
-        detail::probe_timeout());
+        detail::probe_timeout())[0];
     if (!failure.empty()) throw LibraryCrashError(file.string(), failure);
   }
   const std::string path = file.string();

@@ -57,9 +57,11 @@ void close_fd(int& fd) {
   fd = -1;
 }
 
-// In the child: never returns. Reports 'k' on `report` when `load` came back (returned or
-// threw: either way the library's own code ran to its end without killing the process).
-[[noreturn]] void child(const std::function<void()>& load, int report, int err) {
+// In the child: never returns. Loads items first..count-1 in order and writes one byte on
+// `report` after each that came back (returned or threw: either way the library's own code ran
+// to its end without killing the process).
+[[noreturn]] void child(std::size_t first, std::size_t count, const std::function<void(std::size_t)>& load,
+                        int report, int err) {
   // A crashing library must not leave a core file or keep systemd-coredump busy.
   struct rlimit no_core {0, 0};
   setrlimit(RLIMIT_CORE, &no_core);
@@ -69,41 +71,34 @@ void close_fd(int& fd) {
   ::dup2(err, STDERR_FILENO);
   // Signals the parent ignores would stay ignored here; a dying library must die visibly.
   std::signal(SIGPIPE, SIG_DFL);
-  try {
-    load();
-  } catch (...) {
-  }
-  const char ok = 'k';
-  while (::write(report, &ok, 1) < 0 && errno == EINTR) {
+  for (std::size_t i = first; i < count; ++i) {
+    try {
+      load(i);
+    } catch (...) {
+    }
+    const char ok = 'k';
+    while (::write(report, &ok, 1) < 0 && errno == EINTR) {
+    }
   }
   // _exit: no atexit handlers, no static destructors, no stdio flush of the parent's copies.
   std::_Exit(0);
 }
 
-}  // namespace
+// How one probe process ended: `done` items came back; if fewer than asked, `failure` says how
+// the item after them killed it.
+struct ChildEnd {
+  std::size_t done = 0;
+  std::string failure;
+};
 
-std::chrono::milliseconds probe_timeout() {
-  if (const char* env = std::getenv("YOLOTAG_PLUGIN_LOAD_TIMEOUT_S")) {
-    char* end = nullptr;
-    const double s = std::strtod(env, &end);
-    if (end != env && *end == '\0' && s > 0 && s < 86400) return std::chrono::milliseconds(static_cast<long long>(s * 1000));
-  }
-  return std::chrono::seconds(30);
-}
-
-bool already_loaded(const std::filesystem::path& file) {
-  void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_LOCAL);
-  if (h == nullptr) return false;
-  dlclose(h);  // RTLD_NOLOAD took a reference: give it back
-  return true;
-}
-
-std::string probe_load(const std::function<void()>& load, std::chrono::milliseconds timeout) {
+ChildEnd run_child(std::size_t first, std::size_t count, const std::function<void(std::size_t)>& load,
+                   std::chrono::milliseconds timeout) {
+  const std::size_t asked = count - first;
   int report[2] = {-1, -1}, err[2] = {-1, -1};
   if (::pipe2(report, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0) {
     close_fd(report[0]), close_fd(report[1]);
     // No pipes (fd limit): loading without the probe is what the runtime did before it.
-    return "";
+    return {asked, ""};
   }
   // The child inherits unwritten stdio buffers; it never flushes them (_Exit), but a library
   // that calls exit() would: flush here so nothing is printed twice.
@@ -111,21 +106,22 @@ std::string probe_load(const std::function<void()>& load, std::chrono::milliseco
   const pid_t pid = ::fork();
   if (pid < 0) {
     close_fd(report[0]), close_fd(report[1]), close_fd(err[0]), close_fd(err[1]);
-    return "";  // as above: cannot probe, load as before
+    return {asked, ""};  // as above: cannot probe, load as before
   }
   if (pid == 0) {
     ::close(report[0]);
     ::close(err[0]);
-    child(load, report[1], err[1]);
+    child(first, count, load, report[1], err[1]);
   }
   close_fd(report[1]);
   close_fd(err[1]);
 
-  // Wait for the child's word (or the end of its report pipe) while reading its stderr, so a
-  // chatty library cannot block on a full pipe.
-  bool answered = false, timed_out = false;
-  std::string errors;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // Count the child's words until its report pipe ends, while reading its stderr (so a chatty
+  // library cannot block on a full pipe). The time limit is per item.
+  std::size_t done = 0;
+  bool timed_out = false;
+  std::string errors;  // since the last item that came back
+  auto deadline = std::chrono::steady_clock::now() + timeout;
   while (report[0] >= 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
@@ -147,9 +143,14 @@ std::string probe_load(const std::function<void()>& load, std::chrono::milliseco
       }
     }
     if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) {
-      const ssize_t got = ::read(report[0], buf, 1);
-      if (got > 0) answered = true;
-      if (got >= 0 || errno != EINTR) close_fd(report[0]);  // the word, or the child is gone
+      const ssize_t got = ::read(report[0], buf, sizeof buf);
+      if (got > 0) {
+        done += static_cast<std::size_t>(got);
+        errors.clear();
+        deadline = std::chrono::steady_clock::now() + timeout;
+      } else if (got == 0 || errno != EINTR) {
+        close_fd(report[0]);  // the child is gone
+      }
     }
   }
   if (timed_out) ::kill(pid, SIGKILL);
@@ -167,23 +168,54 @@ std::string probe_load(const std::function<void()>& load, std::chrono::milliseco
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
 
+  if (done >= asked) return {asked, ""};
   if (timed_out) {
-    const double s = static_cast<double>(timeout.count()) / 1000.0;
     char limit[64];
-    std::snprintf(limit, sizeof limit, "%g s", s);
-    return std::string("hung while loading: no answer within ") + limit +
-           " (killed; the limit is $YOLOTAG_PLUGIN_LOAD_TIMEOUT_S)" + output_tail(errors);
+    std::snprintf(limit, sizeof limit, "%g s", static_cast<double>(timeout.count()) / 1000.0);
+    return {done, std::string("hung while loading: no answer within ") + limit +
+                      " (killed; the limit is $YOLOTAG_PLUGIN_LOAD_TIMEOUT_S)" + output_tail(errors)};
   }
-  if (answered && WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = signal_name(sig);
     const std::string what = name ? name : "signal " + std::to_string(sig);
-    return "crashed while loading (" + what + ")" + output_tail(errors);
+    return {done, "crashed while loading (" + what + ")" + output_tail(errors)};
   }
   if (WIFEXITED(status))
-    return "called exit(" + std::to_string(WEXITSTATUS(status)) + ") while loading" + output_tail(errors);
-  return "ended abnormally while loading" + output_tail(errors);
+    return {done, "called exit(" + std::to_string(WEXITSTATUS(status)) + ") while loading" + output_tail(errors)};
+  return {done, "ended abnormally while loading" + output_tail(errors)};
+}
+
+}  // namespace
+
+std::chrono::milliseconds probe_timeout() {
+  if (const char* env = std::getenv("YOLOTAG_PLUGIN_LOAD_TIMEOUT_S")) {
+    char* end = nullptr;
+    const double s = std::strtod(env, &end);
+    if (end != env && *end == '\0' && s > 0 && s < 86400) return std::chrono::milliseconds(static_cast<long long>(s * 1000));
+  }
+  return std::chrono::seconds(30);
+}
+
+bool already_loaded(const std::filesystem::path& file) {
+  void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_LOCAL);
+  if (h == nullptr) return false;
+  dlclose(h);  // RTLD_NOLOAD took a reference: give it back
+  return true;
+}
+
+std::vector<std::string> probe_each(std::size_t count, const std::function<void(std::size_t)>& load,
+                                    std::chrono::milliseconds timeout) {
+  std::vector<std::string> failures(count);
+  std::size_t next = 0;
+  while (next < count) {
+    const ChildEnd end = run_child(next, count, load, timeout);
+    next += end.done;
+    if (next >= count) break;
+    failures[next] = end.failure;  // this one killed the probe: go on after it in a fresh one
+    ++next;
+  }
+  return failures;
 }
 
 }  // namespace yolotag::detail

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "plugin_probe.hpp"
 #include "yolotag/library_crash_error.hpp"
 
 namespace yolotag {
@@ -71,6 +72,11 @@ std::vector<fs::path> PluginRegistry::search_path(const std::vector<fs::path>& e
 }
 
 void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
+  struct Found {
+    fs::path file;
+    int priority;
+  };
+  std::vector<Found> found;
   int priority = 0;
   for (const auto& dir : dirs) {
     dirs_.push_back(dir);
@@ -85,18 +91,41 @@ void PluginRegistry::scan(const std::vector<fs::path>& dirs) {
       if (entry.path().extension() == ".skipped") read_skip_note(entry.path());
     }
     std::sort(files.begin(), files.end());  // deterministic: name order
-    for (const auto& file : files) {
-      try {
-        // One library may declare several plugins; each is registered on its own.
-        for (auto& library : PluginLibrary::open_all(file)) add(std::move(library), priority);
-      } catch (const DuplicatePluginError& e) {
-        failures_.push_back({file, e.what(), type_name(e)});
-        ambiguous_.emplace_back(e.name(), e.what());
-      } catch (const PluginLoadError& e) {
-        failures_.push_back({file, e.what(), type_name(e)});
-      }
-    }
+    for (auto& file : files) found.push_back({std::move(file), priority});
     ++priority;
+  }
+
+  // Every library not loaded yet goes through one probe process (PluginLibrary::open_all would
+  // fork one per file; one for all loads their shared dependencies once).
+  std::vector<std::size_t> to_probe;
+  for (std::size_t i = 0; i < found.size(); ++i)
+    if (!detail::already_loaded(found[i].file)) to_probe.push_back(i);
+  std::vector<std::string> crashed(found.size());
+  if (!to_probe.empty()) {
+    std::vector<std::vector<std::shared_ptr<PluginLibrary>>> kept;  // the probe keeps each loaded
+    const auto probe = detail::probe_each(
+        to_probe.size(),
+        [&](std::size_t k) {
+          detail::SkipProbe in_the_probe;
+          kept.push_back(PluginLibrary::open_all(found[to_probe[k]].file));
+        },
+        detail::probe_timeout());
+    for (std::size_t k = 0; k < to_probe.size(); ++k) crashed[to_probe[k]] = probe[k];
+  }
+
+  detail::SkipProbe probed;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const fs::path& file = found[i].file;
+    try {
+      if (!crashed[i].empty()) throw LibraryCrashError(file.string(), crashed[i]);
+      // One library may declare several plugins; each is registered on its own.
+      for (auto& library : PluginLibrary::open_all(file)) add(std::move(library), found[i].priority);
+    } catch (const DuplicatePluginError& e) {
+      failures_.push_back({file, e.what(), type_name(e)});
+      ambiguous_.emplace_back(e.name(), e.what());
+    } catch (const PluginLoadError& e) {
+      failures_.push_back({file, e.what(), type_name(e)});
+    }
   }
 }
 

@@ -198,7 +198,7 @@ class SinksWork final : public StageWork {
  public:
   struct Counters {
     std::uint64_t frames = 0, detections = 0, valid = 0;
-    std::vector<float> latencies;
+    Timings latencies;  // bounded memory on long runs (see Timings)
   };
   SinksWork(const std::vector<StageConfig>& configs, std::vector<StagePtr<Sink>>& sinks, Progress& progress,
             Clock::time_point start)
@@ -218,7 +218,7 @@ class SinksWork final : public StageWork {
     ++counters.frames;
     counters.detections += r.detections.size();
     if (r.pose && r.pose->valid) ++counters.valid;
-    counters.latencies.push_back(static_cast<float>(ms_since(item->produced)));
+    counters.latencies.add(ms_since(item->produced));
     progress_.update(counters.frames, start_);
   }
 
@@ -363,9 +363,7 @@ RunStats run_pipeline(const PipelineConfig& config, const RunOptions& options) {
   stats.cpu_ms_per_frame = stats.frames > 0 ? 1000.0 * cpu_used / stats.frames : 0;
   stats.dropped = queues.empty() ? 0 : queues[0]->dropped();
   {
-    Timings lat;
-    lat.ms = std::move(sinks->counters.latencies);
-    StageStats l = lat.stats("", "");
+    StageStats l = sinks->counters.latencies.stats("", "");
     stats.latency_median_ms = l.median_ms;
     stats.latency_p95_ms = l.p95_ms;
   }

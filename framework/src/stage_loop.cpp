@@ -12,21 +12,40 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+void Timings::add(double v) {
+  ++count;
+  sum += v;
+  max = std::max(max, v);
+  if (ms.size() < kKept) {
+    ms.push_back(static_cast<float>(v));
+    return;
+  }
+  // Reservoir sampling (Algorithm R): the call replaces a kept one with probability kKept/count.
+  rng ^= rng << 13, rng ^= rng >> 7, rng ^= rng << 17;  // xorshift64
+  const std::uint64_t j = rng % count;
+  if (j < kKept) ms[j] = static_cast<float>(v);
+}
+
 StageStats Timings::stats(std::string stage, std::string plugin) const {
   StageStats s;
   s.stage = std::move(stage);
   s.plugin = std::move(plugin);
-  s.items = ms.size();
+  s.items = count;
   if (ms.empty()) return s;
   std::vector<float> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   auto pct = [&](double p) { return double(sorted[std::min(sorted.size() - 1, std::size_t(p * (sorted.size() - 1) + 0.5))]); };
   s.median_ms = pct(0.5);
   s.p95_ms = pct(0.95);
-  s.max_ms = sorted.back();
-  double sum = 0;
-  for (float v : sorted) sum += v;
-  s.mean_ms = sum / sorted.size();
+  if (count <= kKept) {  // every call kept: the figures as before, from the floats
+    s.max_ms = sorted.back();
+    double total = 0;
+    for (float v : sorted) total += v;
+    s.mean_ms = total / sorted.size();
+  } else {
+    s.max_ms = max;
+    s.mean_ms = sum / static_cast<double>(count);
+  }
   return s;
 }
 

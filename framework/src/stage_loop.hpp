@@ -34,10 +34,17 @@ struct Item {
 using ItemPtr = std::unique_ptr<Item>;
 using Queue = BoundedQueue<ItemPtr>;
 
-// Durations of one stage's calls.
+// Durations of one stage's calls. Every one is kept up to kKept calls (exact median and p95);
+// beyond, a uniform sample of kKept of them (reservoir sampling), so that a long flight's memory
+// stays bounded (keeping all grew the runner by ~28 bytes a frame: 2.8 MB per 100,000 frames).
+// The count, mean and max stay exact.
 struct Timings {
+  static constexpr std::size_t kKept = std::size_t{1} << 16;
   std::vector<float> ms;
-  void add(double v) { ms.push_back(static_cast<float>(v)); }
+  std::uint64_t count = 0;
+  double sum = 0, max = 0;
+  std::uint64_t rng = 0x9E3779B97F4A7C15ull;  // fixed seed: the same run gives the same figures
+  void add(double v);
   StageStats stats(std::string stage, std::string plugin) const;
 };
 

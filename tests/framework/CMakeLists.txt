@@ -48,6 +48,8 @@ add_executable(framework_tests
   test_testkit.cpp
   test_fault_injection.cpp)
 target_link_libraries(framework_tests PRIVATE yolotag GTest::gtest GTest::gtest_main opencv_imgcodecs)
+# The runner's internal statistics (stage_loop.hpp) are tested directly.
+target_include_directories(framework_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
 yolotag_target_defaults(framework_tests)
 add_dependencies(framework_tests ${test_modules} yolotag-run)
 target_compile_definitions(framework_tests PRIVATE

@@ -214,12 +214,15 @@ TEST(Cli, StatsJsonLatencyCountsFromTheFramesArrivalWhenTheSourceKnowsIt) {
 // Issue 13 findings: what is not a pipeline file is named as such, at once.
 TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   const fs::path dir = test::fresh_dir("cli_not_a_file");
+  // Time bounds are set beyond the time the runner takes to start at all (loading the plugins).
+  const double startup = test::runner_startup_s();
   auto r = test::run_command(run_cmd(dir.string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(dir.string() + ": is a directory, not a YAML file"), std::string::npos) << r.output;
   const fs::path fifo = dir / "fifo.yaml";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  r = test::run_command("timeout 10 " + run_cmd(fifo.string()));  // opening a FIFO would block
+  // Opening a FIFO would block.
+  r = test::run_command("timeout " + std::to_string(static_cast<int>(startup + 10)) + " " + run_cmd(fifo.string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("is not a regular file (a FIFO"), std::string::npos) << r.output;
   // 50 MB took 65 s and 5 GB before; now the size is checked before reading.
@@ -233,7 +236,7 @@ TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("a pipeline, calibration or map file is at most 1048576 bytes"), std::string::npos) << r.output;
-  EXPECT_LT(seconds, 5.0);
+  EXPECT_LT(seconds, startup + 5.0) << "startup " << startup << " s";
   // Nested aliases ("billion laughs"): a small file that expands to 10^9 nodes.
   std::string laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i <= 9; ++i)
@@ -247,7 +250,7 @@ TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   r = test::run_command("timeout 60 " + run_cmd((dir / "laughs.yaml").string() + " --validate"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("more than 1000000 YAML nodes"), std::string::npos) << r.output;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 10.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), startup + 10.0);
 }
 
 // Issue 13 finding: --stats-json onto the pipeline (or the map, or a sink's file) destroyed it.

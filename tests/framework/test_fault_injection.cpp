@@ -160,6 +160,7 @@ TEST(FaultInjection, EveryFileWritingSinkInAReadOnlyFolderIsRefusedNamingTheFile
        "sinks.0.detections_path"}};
   if (have_plugin("yolo_dataset")) cases.push_back({"{plugin: yolo_dataset, path: " + (ro / "ds").string() + "}", "sinks.0.path"});
   if (have_plugin("bag_record")) cases.push_back({"{plugin: bag_record, path: " + (ro / "r.bag").string() + "}", "sinks.0.path"});
+  const double startup = test::runner_startup_s();  // the bound is beyond loading the plugins
   for (const auto& [sink, key] : cases) {
     SCOPED_TRACE(sink);
     test::write_file(dir / "p.yaml", sim_pipeline("  - " + sink + "\n"));
@@ -168,7 +169,7 @@ TEST(FaultInjection, EveryFileWritingSinkInAReadOnlyFolderIsRefusedNamingTheFile
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(ro.string()), std::string::npos) << r.output;
-    EXPECT_LT(seconds_since(t0), 10.0);
+    EXPECT_LT(seconds_since(t0), startup + 10.0) << "startup " << startup << " s";
   }
 }
 

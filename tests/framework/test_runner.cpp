@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "stage_loop.hpp"
 #include "test_util.hpp"
 #include "yolotag/pose_rules.hpp"
 #include "yolotag/runner.hpp"
@@ -215,13 +216,15 @@ TEST(Runner, ATrackingDetectorGetsThePredictionFromThePreviousFramesPoseInLockst
 
 TEST(Runner, AFailingSolverWakesATrackingDetectorWaitingForItsPose) {
   const fs::path dir = test::fresh_dir("runner_tracking_failure");
+  // Timed from the run's start: loading the plugins (the first config() of the process) is not
+  // what this bound is about.
+  const PipelineConfig pipeline = config(kTrackingChain, {Override::parse("source.count=100000"),
+                                                          Override::parse("solver.fail_at=20"),
+                                                          Override::parse("sinks.0.path=" + (dir / "p.csv").string()),
+                                                          Override::parse("sinks.0.detections_path=" +
+                                                                          (dir / "d.csv").string())});
   const auto t0 = std::chrono::steady_clock::now();
-  RunStats stats = run_pipeline(config(kTrackingChain, {Override::parse("source.count=100000"),
-                                                        Override::parse("solver.fail_at=20"),
-                                                        Override::parse("sinks.0.path=" + (dir / "p.csv").string()),
-                                                        Override::parse("sinks.0.detections_path=" +
-                                                                        (dir / "d.csv").string())}),
-                                RunOptions{});
+  RunStats stats = run_pipeline(pipeline, RunOptions{});
   EXPECT_NE(stats.error.find("solver (test_solver)"), std::string::npos) << stats.error;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
@@ -287,4 +290,19 @@ TEST(Runner, ADetectorThatDoesNotWantThePredictionIsCalledWithoutOne) {
   const auto rows = test::lines_of(test::read_file(det));
   ASSERT_EQ(rows.size(), 61u);
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",-2,"), std::string::npos) << rows[i];
+}
+
+// Issue 13, soak: every stage kept every call's duration (and the sinks every frame's latency)
+// for the statistics, ~28 bytes a frame without end. Beyond Timings::kKept calls a uniform
+// sample is kept; count, mean and max stay exact, median and p95 close.
+TEST(Runner, StageTimingsKeepBoundedMemoryOnLongRuns) {
+  yolotag::detail::Timings t;
+  for (int i = 0; i < 1000000; ++i) t.add(i % 1000);
+  EXPECT_EQ(t.ms.size(), yolotag::detail::Timings::kKept);
+  const StageStats s = t.stats("stage", "plugin");
+  EXPECT_EQ(s.items, 1000000u);
+  EXPECT_NEAR(s.mean_ms, 499.5, 1e-9);
+  EXPECT_EQ(s.max_ms, 999.0);
+  EXPECT_NEAR(s.median_ms, 500.0, 10.0);
+  EXPECT_NEAR(s.p95_ms, 950.0, 10.0);
 }

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +79,15 @@ inline CommandResult run_command(const std::string& command) {
 }
 
 inline std::string yolotag_run() { return std::string(YOLOTAG_BIN_DIR) + "/yolotag-run"; }
+
+// Seconds yolotag-run takes to start and stop doing nothing (loading and probing every plugin,
+// --list-plugins), measured now: time bounds on whole runs are set above it, since a loaded
+// machine stretches it several-fold.
+inline double runner_startup_s() {
+  const auto t0 = std::chrono::steady_clock::now();
+  run_command(yolotag_run() + " --plugin-path " + TEST_PLUGIN_DIR + " --list-plugins > /dev/null");
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 inline std::string config_dir() { return std::string(YOLOTAG_SOURCE_DIR) + "/pipelines/config"; }
 
 }  // namespace yolotag::test

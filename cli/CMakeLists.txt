@@ -11,7 +11,9 @@ if(YOLOTAG_BUILD_TESTS)
   add_test(NAME plugin_readmes_current
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin_readmes.py --check
                    --runner $<TARGET_FILE:yolotag-run> --root ${PROJECT_SOURCE_DIR})
-  set_tests_properties(plugin_readmes_current PROPERTIES ENVIRONMENT YOLOTAG_PLUGIN_PATH= TIMEOUT 120)
+  # One yolotag-run --describe per plugin, each loading (and probing) every plugin: minutes on a
+  # loaded 2-core machine.
+  set_tests_properties(plugin_readmes_current PROPERTIES ENVIRONMENT YOLOTAG_PLUGIN_PATH= TIMEOUT 300)
   # The plugin shape and "no plugin reaches into another's folder" (docs/architecture.md).
   add_test(NAME plugin_layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layout.py
                                       --root ${PROJECT_SOURCE_DIR})

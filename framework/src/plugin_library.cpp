@@ -4,6 +4,9 @@
 
 #include <regex>
 
+#include "plugin_probe.hpp"
+#include "yolotag/library_crash_error.hpp"
+
 namespace yolotag {
 
 namespace {
@@ -25,7 +28,28 @@ void* open_handle(const std::string& path) {
 }
 }  // namespace
 
+namespace {
+thread_local int g_skip_probe = 0;
+}  // namespace
+
+namespace detail {
+SkipProbe::SkipProbe() { ++g_skip_probe; }
+SkipProbe::~SkipProbe() { --g_skip_probe; }
+bool SkipProbe::active() { return g_skip_probe > 0; }
+}  // namespace detail
+
 std::vector<std::shared_ptr<PluginLibrary>> PluginLibrary::open_all(const std::filesystem::path& file) {
+  // A file loaded already ran its constructors here: nothing left to fear from loading it.
+  if (!detail::SkipProbe::active() && !detail::already_loaded(file)) {
+    const std::string failure = detail::probe_each(
+        1,
+        [&](std::size_t) {
+          detail::SkipProbe in_the_probe;
+          open_all(file);
+        },
+        detail::probe_timeout())[0];
+    if (!failure.empty()) throw LibraryCrashError(file.string(), failure);
+  }
   const std::string path = file.string();
   // Each object owns one dlopen() reference (dlopen counts them), so the library stays loaded
   // while any of its plugins' objects lives. From here on every throw closes what was opened.

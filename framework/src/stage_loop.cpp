@@ -19,23 +19,43 @@ double thread_cpu_s() {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+void Timings::add(double v, double cpu) {
+  cpu_s += cpu;
+  ++count;
+  sum += v;
+  max = std::max(max, v);
+  if (ms.size() < kKept) {
+    ms.push_back(static_cast<float>(v));
+    return;
+  }
+  // Reservoir sampling (Algorithm R): the call replaces a kept one with probability kKept/count.
+  rng ^= rng << 13, rng ^= rng >> 7, rng ^= rng << 17;  // xorshift64
+  const std::uint64_t j = rng % count;
+  if (j < kKept) ms[j] = static_cast<float>(v);
+}
+
 StageStats Timings::stats(std::string stage, std::string plugin) const {
   StageStats s;
   s.stage = std::move(stage);
   s.plugin = std::move(plugin);
-  s.items = ms.size();
+  s.items = count;
   s.cpu_s = cpu_s;
   if (ms.empty()) return s;
-  s.cpu_ms_per_item = 1000.0 * cpu_s / ms.size();
+  s.cpu_ms_per_item = 1000.0 * cpu_s / static_cast<double>(count);
   std::vector<float> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   auto pct = [&](double p) { return double(sorted[std::min(sorted.size() - 1, std::size_t(p * (sorted.size() - 1) + 0.5))]); };
   s.median_ms = pct(0.5);
   s.p95_ms = pct(0.95);
-  s.max_ms = sorted.back();
-  double sum = 0;
-  for (float v : sorted) sum += v;
-  s.mean_ms = sum / sorted.size();
+  if (count <= kKept) {  // every call kept: the figures as before, from the floats
+    s.max_ms = sorted.back();
+    double total = 0;
+    for (float v : sorted) total += v;
+    s.mean_ms = total / sorted.size();
+  } else {
+    s.max_ms = max;
+    s.mean_ms = sum / static_cast<double>(count);
+  }
   return s;
 }
 

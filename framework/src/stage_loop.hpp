@@ -34,14 +34,18 @@ struct Item {
 using ItemPtr = std::unique_ptr<Item>;
 using Queue = BoundedQueue<ItemPtr>;
 
-// Durations of one stage's calls, and the CPU time its thread spent in them.
+// Durations of one stage's calls, and the CPU time its thread spent in them. Every duration is
+// kept up to kKept calls (exact median and p95); beyond, a uniform sample of kKept of them
+// (reservoir sampling), so that a long flight's memory stays bounded (keeping all grew the runner
+// by ~28 bytes a frame: 2.8 MB per 100,000 frames). The count, mean, max and CPU stay exact.
 struct Timings {
+  static constexpr std::size_t kKept = std::size_t{1} << 16;
   std::vector<float> ms;
+  std::uint64_t count = 0;
+  double sum = 0, max = 0;
   double cpu_s = 0;
-  void add(double v, double cpu) {
-    ms.push_back(static_cast<float>(v));
-    cpu_s += cpu;
-  }
+  std::uint64_t rng = 0x9E3779B97F4A7C15ull;  // fixed seed: the same run gives the same figures
+  void add(double v, double cpu = 0);
   StageStats stats(std::string stage, std::string plugin) const;
 };
 

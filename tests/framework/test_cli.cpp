@@ -63,6 +63,38 @@ TEST(Cli, DescribeAndListPlugins) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// Issue 13: a plugin library whose constructor aborts took down even --validate. The libraries
+// that abort, segfault, call exit() or hang while loading are named; everything else works.
+TEST(Cli, APluginLibraryThatDiesWhileLoadingStopsNeitherValidateNorListNorARun) {
+  const fs::path dir = test::fresh_dir("cli_dies_on_load");
+  test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 5}\nsinks: [{plugin: csv, path: out.csv}]\n");
+  const std::string dying = std::string(FIXTURE_DIR) + "/dies_on_load";
+  const std::string env = "YOLOTAG_PLUGIN_LOAD_TIMEOUT_S=1 ";
+  auto r = test::run_command(env + run_cmd("--plugin-path " + dying + " --list-plugins"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_abort.so: crashed while loading (SIGABRT)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_segfault.so: crashed while loading (SIGSEGV)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_exit.so: called exit(3) while loading"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dying + "/dies_on_load_hang.so: hung while loading"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("yolotag_sink_csv.so"), std::string::npos) << "the good plugins are listed: " << r.output;
+  r = test::run_command(env + run_cmd("--plugin-path " + dying + " " + (dir / "p.yaml").string() + " --validate"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("count: 5"), std::string::npos) << r.output;
+  r = test::run_command(env + run_cmd("--plugin-path " + dying + " " + (dir / "p.yaml").string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::lines_of(test::read_file(dir / "out.csv")).size(), 6u) << r.output;
+
+  // One that would replace a plugin the pipeline needs stays an error, naming it and how it died.
+  const fs::path shadow = dir / "shadow";
+  fs::create_directories(shadow);
+  fs::copy_file(dying + "/dies_on_load_abort.so", shadow / "yolotag_sink_csv.so");
+  r = test::run_command(run_cmd("--plugin-path " + shadow.string() + " " + (dir / "p.yaml").string() + " --validate"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("plugin 'csv': " + (shadow / "yolotag_sink_csv.so").string() + " failed to load"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("crashed while loading (SIGABRT)"), std::string::npos) << r.output;
+}
+
 TEST(Cli, RuntimeErrorExitsOneAndKeepsRows) {
   const fs::path dir = test::fresh_dir("cli_runtime_error");
   test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 100, fail_at: 40}\nsinks: [{plugin: csv, path: out.csv}]\n");
@@ -182,12 +214,15 @@ TEST(Cli, StatsJsonLatencyCountsFromTheFramesArrivalWhenTheSourceKnowsIt) {
 // Issue 13 findings: what is not a pipeline file is named as such, at once.
 TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   const fs::path dir = test::fresh_dir("cli_not_a_file");
+  // Time bounds are set beyond the time the runner takes to start at all (loading the plugins).
+  const double startup = test::runner_startup_s();
   auto r = test::run_command(run_cmd(dir.string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(dir.string() + ": is a directory, not a YAML file"), std::string::npos) << r.output;
   const fs::path fifo = dir / "fifo.yaml";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  r = test::run_command("timeout 10 " + run_cmd(fifo.string()));  // opening a FIFO would block
+  // Opening a FIFO would block.
+  r = test::run_command("timeout " + std::to_string(static_cast<int>(startup + 10)) + " " + run_cmd(fifo.string()));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("is not a regular file (a FIFO"), std::string::npos) << r.output;
   // 50 MB took 65 s and 5 GB before; now the size is checked before reading.
@@ -201,7 +236,7 @@ TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("a pipeline, calibration or map file is at most 1048576 bytes"), std::string::npos) << r.output;
-  EXPECT_LT(seconds, 5.0);
+  EXPECT_LT(seconds, startup + 5.0) << "startup " << startup << " s";
   // Nested aliases ("billion laughs"): a small file that expands to 10^9 nodes.
   std::string laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int i = 1; i <= 9; ++i)
@@ -215,7 +250,7 @@ TEST(Cli, ADirectoryAFifoAndAHugeFileAreRefusedWithWhatTheyAre) {
   r = test::run_command("timeout 60 " + run_cmd((dir / "laughs.yaml").string() + " --validate"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("more than 1000000 YAML nodes"), std::string::npos) << r.output;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 10.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), startup + 10.0);
 }
 
 // Issue 13 finding: --stats-json onto the pipeline (or the map, or a sink's file) destroyed it.

@@ -42,6 +42,7 @@ if(YOLOTAG_BUILD_TESTS)
 endif()
 
 include(framework/cmake/YolotagPlugin.cmake)
+include(framework/cmake/YolotagSanitizers.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(plugins)

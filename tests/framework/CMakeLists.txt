@@ -36,9 +36,12 @@ add_executable(framework_tests
   test_shared_objects.cpp
   test_cli.cpp
   test_testkit.cpp
-  test_fault_injection.cpp)
+  test_fault_injection.cpp
+  test_bounded_queue.cpp)
 target_link_libraries(framework_tests PRIVATE yolotag GTest::gtest GTest::gtest_main opencv_imgcodecs)
 yolotag_target_defaults(framework_tests)
+# test_bounded_queue.cpp tests the runner's internal queue (framework/src/bounded_queue.hpp).
+target_include_directories(framework_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
 add_dependencies(framework_tests ${test_modules} yolotag-run)
 target_compile_definitions(framework_tests PRIVATE
   YOLOTAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -51,7 +54,8 @@ gtest_discover_tests(framework_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DI
 
 # ---- the SDK from an install tree: build the out-of-tree example and run it ----
 add_test(NAME sdk_out_of_tree_example
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CXX_COMPILER} "${YOLOTAG_SANITIZE_FLAGS}")
 set_tests_properties(sdk_out_of_tree_example PROPERTIES TIMEOUT 600)
 
 # ---- benchmark: runner overhead per frame ----

@@ -5,6 +5,9 @@
 set -euo pipefail
 build_dir=$1
 source_dir=$2
+# The build's compiler and sanitizer flags (a sanitizer tree's SDK needs its runtime linked in).
+cxx=${3:-c++}
+san_flags=${4:-}
 work=$build_dir/tests/sdk_example
 rm -rf "$work"
 mkdir -p "$work"
@@ -16,7 +19,9 @@ test -x "$work/prefix/bin/yolotag-run"
 ls "$work/prefix/lib/yolotag/plugins/yolotag_sink_csv.so" > /dev/null
 
 cmake -S "$source_dir/docs/examples/jsonl_sink" -B "$work/build" -G Ninja \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_CXX_FLAGS="$san_flags" -DCMAKE_EXE_LINKER_FLAGS="$san_flags" -DCMAKE_MODULE_LINKER_FLAGS="$san_flags" \
+  > "$work/configure.log"
 cmake --build "$work/build" > "$work/build.log"
 (cd "$work/build" && ctest --output-on-failure > "$work/ctest.log") || { cat "$work/ctest.log"; exit 1; }
 

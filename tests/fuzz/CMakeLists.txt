@@ -1,10 +1,38 @@
-# A short libFuzzer run of the parser fuzz targets (pipeline YAML + --set through the validator,
-# camera_info, map, the eval tools' CSV/TUM readers): 15 s each. They are built by the script
-# with Debian's clang (ASan + UBSan), not by this build's compiler.
-find_program(YOLOTAG_CLANGXX clang++)
-if(YOLOTAG_BUILD_TESTS AND YOLOTAG_CLANGXX)
-  add_test(NAME test_parser_fuzz_short
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 15 ${CMAKE_BINARY_DIR}/fuzz_parsers
-                   ${CMAKE_BINARY_DIR}/lib/yolotag/plugins)
-  set_tests_properties(test_parser_fuzz_short PROPERTIES TIMEOUT 1200 ENVIRONMENT CXX_FUZZ=${YOLOTAG_CLANGXX})
+# libFuzzer targets for the parsers and loaders (pipeline YAML + --set through the validator,
+# camera_info, map, the eval tools' CSV/TUM readers),
+# and their short run in CI. They are built only in the sanitizer tree (-DYOLOTAG_SANITIZE=address
+# with clang, see framework/cmake/YolotagSanitizers.cmake), whose libraries are already
+# instrumented for ASan + UBSan and libFuzzer's coverage: the targets link those libraries and
+# add only -fsanitize=fuzzer (libFuzzer's main).
+if(NOT YOLOTAG_FUZZ)
+  return()
 endif()
+
+function(yolotag_fuzz_target name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;DEPENDS" ${ARGN})
+  add_executable(fuzz_${name} fuzz_${name}.cpp ${ARG_SOURCES})
+  target_link_libraries(fuzz_${name} PRIVATE yolotag ${ARG_LIBRARIES})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${name} PRIVATE
+    YOLOTAG_FUZZ_PLUGIN_DIR="${YOLOTAG_PLUGIN_BUILD_DIR}"
+    YOLOTAG_FUZZ_CONFIG_DIR="${PROJECT_SOURCE_DIR}/pipelines")
+  yolotag_target_defaults(fuzz_${name})
+  if(ARG_DEPENDS)
+    add_dependencies(fuzz_${name} ${ARG_DEPENDS})
+  endif()
+  set_property(GLOBAL APPEND PROPERTY YOLOTAG_FUZZ_TARGETS ${name})
+endfunction()
+
+yolotag_fuzz_target(pipeline)
+yolotag_fuzz_target(camera_info)
+yolotag_fuzz_target(map)
+yolotag_fuzz_target(trajectory LIBRARIES yolotag_eval)
+get_property(fuzz_targets GLOBAL PROPERTY YOLOTAG_FUZZ_TARGETS)
+
+# The short run in CI: 10 s per target (the whole test about a minute; with the bebop protocol
+# targets' test, under two minutes). -rss_limit_mb and
+# -timeout make unbounded memory or a hang a failure. run_fuzz_long.sh is the >= 10 min run.
+add_test(NAME test_parser_fuzz_short
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 10 ${CMAKE_BINARY_DIR}/fuzz_parsers
+                 ${CMAKE_BINARY_DIR}/bin ${fuzz_targets})
+set_tests_properties(test_parser_fuzz_short PROPERTIES TIMEOUT 300)

@@ -23,6 +23,13 @@ const yolotag::PluginRegistry& registry() {
 }
 }  // namespace
 
+// The plugins are loaded before fuzzing starts, so that libFuzzer registers their coverage
+// counters with the other modules'.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  (void)registry();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
   const std::size_t nul = input.find('\0');

@@ -1,59 +1,51 @@
 #!/bin/bash
-# Builds the parser fuzz targets with Debian's clang (libFuzzer + ASan + UBSan) and runs each for
-# SECONDS (default 10) from the seed corpus: the repository's own pipeline, calibration, map,
-# bad-pipeline and trajectory files. docs/reliability.md records longer runs.
-# usage: run_fuzz.sh [SECONDS] [OUT_DIR] [PLUGIN_DIR]
-#   targets: pipeline (YAML + --set through the validator), camera_info, map, trajectory (CSV/TUM)
+# Runs libFuzzer targets built in the sanitizer tree (tests/fuzz/CMakeLists.txt) for SECONDS each
+# from their seed corpus (the repository's own files, see seed()), and fails if one finds a crash,
+# a leak, an input slower than -timeout or memory above -rss_limit_mb.
+# usage: run_fuzz.sh SECONDS OUT_DIR BIN_DIR TARGET...   (env FUZZ_TIMEOUT: -timeout, default 10 s)
+#   e.g. run_fuzz.sh 10 build-asan/fuzz_parsers build-asan/bin pipeline camera_info map trajectory
+# Each target's corpus (OUT_DIR/corpus_T) grows from run to run; its log is OUT_DIR/fuzz_T.log and a
+# failing input OUT_DIR/crash-* (or leak-, timeout-, oom-). docs/reliability.md records long runs
+# (run_fuzz_long.sh).
 set -eu
-secs=${1:-10}
+secs=$1; out=$2; bin=$3; shift 3
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-out=${2:-$repo/build/fuzz_parsers}
-plugins=${3:-$repo/build/lib/yolotag/plugins}
-mkdir -p "$out/obj"
-cxx=${CXX_FUZZ:-clang++}
-inc="-I$repo/framework/include -I$repo/framework/src -I$repo/cli/eval/include -I$repo/plugins/shared/common/include -isystem /usr/include/opencv4 -isystem /usr/include/eigen3"
-san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
-flags="-std=c++17 -O1 -g $san $inc -DYOLOTAG_INSTALL_PLUGIN_DIR=\"/nonexistent\" -DYOLOTAG_VERSION=\"fuzz\""
-libs="-lyaml-cpp -lopencv_calib3d -lopencv_imgproc -lopencv_core -ldl -lpthread"
-
-# The code under test, instrumented for coverage (-fsanitize=fuzzer-no-link), compiled once.
-objs=()
-for src in "$repo"/framework/src/*.cpp "$repo"/cli/eval/src/trajectory_io.cpp "$repo"/cli/eval/src/trajectory.cpp "$repo"/plugins/shared/common/src/csv.cpp \
-           "$repo"/plugins/shared/common/src/input_error.cpp; do
-  o="$out/obj/$(echo "${src#$repo/}" | tr / _ | sed "s/\.cpp$/.o/")"
-  [ "$o" -nt "$src" ] || $cxx $flags -fsanitize=fuzzer-no-link -fPIC -c "$src" -o "$o"
-  objs+=("$o")
-done
+mkdir -p "$out"
 
 seed() {  # seed corpus of a target from the repository's files
-  local t=$1; local d="$out/seed_$t"; mkdir -p "$d"
+  local t=$1; local d="$out/seed_$t"; rm -rf "$d"; mkdir -p "$d"
   case $t in
     pipeline) cp "$repo"/pipelines/*.yaml "$repo"/pipelines/ab/*.yaml "$repo"/tests/framework/bad_pipelines/*.yaml "$d"/ 2>/dev/null || true ;;
     camera_info) cp "$repo"/pipelines/config/*camera*.yaml "$repo"/tests/framework/bad_pipelines/data/*camera*.yaml "$d"/ 2>/dev/null || true ;;
     map) cp "$repo"/pipelines/config/*map*.yaml "$repo"/tests/framework/bad_pipelines/data/*map*.yaml "$d"/ 2>/dev/null || true ;;
     trajectory) cp "$repo"/cli/eval/tests/data/*.csv "$d"/ 2>/dev/null || true
                 printf '0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n' > "$d/two.tum" ;;
+    # Small bags written by rosbag's own writer (the bag tests' fixtures): raw, compressed,
+    # with ground truth and camera_info.
+    bag) "$bin/fuzz_bag_seeds" "$d" ;;
+    # onnx: tiny models with their sidecars, tests/fuzz/corpus/onnx (make_onnx_seeds.py); the
+    # shipped models are megabytes, too large to mutate quickly.
   esac
-  # Inputs the fuzzers once found a crash with, kept as regression seeds.
-  [ -d "$here/corpus/$t" ] && cp "$here/corpus/$t"/* "$d"/
+  # Inputs the fuzzers once found a finding with, kept as regression seeds.
+  if [ -d "$here/corpus/$t" ]; then cp "$here/corpus/$t"/* "$d"/; fi
   echo "$d"
 }
 
+max_len() {
+  case $1 in bag) echo 65536 ;; onnx) echo 65536 ;; *) echo 16384 ;; esac
+}
+
 status=0
-for t in pipeline camera_info map trajectory; do
-  bin="$out/fuzz_$t"
-  newest=$(ls -t "${objs[@]}" "$here/fuzz_$t.cpp" | head -1)
-  [ "$bin" -nt "$newest" ] || $cxx $flags -fsanitize=fuzzer -DYOLOTAG_FUZZ_PLUGIN_DIR="\"$plugins\"" \
-      -DYOLOTAG_FUZZ_CONFIG_DIR="\"$repo/pipelines\"" "$here/fuzz_$t.cpp" "${objs[@]}" $libs -o "$bin"
+for t in "$@"; do
   mkdir -p "$out/corpus_$t"
-  # -rss_limit_mb and -timeout: unbounded memory or a hang counts as a failure. The plugins are
-  # built without ASan; their leaks at exit are not this target's findings.
-  if ! ASAN_OPTIONS=detect_leaks=0 "$bin" -artifact_prefix="$out/" -max_total_time="$secs" -rss_limit_mb=1024 -timeout=10 -max_len=16384 \
-      "$out/corpus_$t" "$(seed "$t")" > "$out/fuzz_$t.log" 2>&1; then
-    echo "fuzz_$t: FAILED (see $out/fuzz_$t.log)"; status=1
+  # -rss_limit_mb and -timeout: unbounded memory or a hang counts as a failure (libFuzzer's
+  # -malloc_limit_mb defaults to the rss limit: one allocation above it is a failure too).
+  if ! "$bin/fuzz_$t" -artifact_prefix="$out/$t-" -max_total_time="$secs" -rss_limit_mb=1024 -timeout="${FUZZ_TIMEOUT:-10}" \
+      -max_len="$(max_len "$t")" -print_final_stats=1 "$out/corpus_$t" "$(seed "$t")" > "$out/fuzz_$t.log" 2>&1; then
+    echo "fuzz_$t: FAILED (see $out/fuzz_$t.log)"; tail -40 "$out/fuzz_$t.log"; status=1
   else
-    echo "fuzz_$t: ok, $(grep -oE '#[0-9]+' "$out/fuzz_$t.log" | tail -1 | tr -d '#') runs in ${secs} s, $(grep -oE 'cov: [0-9]+' "$out/fuzz_$t.log" | tail -1)"
+    echo "fuzz_$t: ok, $(grep -oE '#[0-9]+' "$out/fuzz_$t.log" | tail -1 | tr -d '#') runs in ${secs} s, $(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$out/fuzz_$t.log" | tail -1), corpus $(ls "$out/corpus_$t" | wc -l) files"
   fi
 done
 exit $status

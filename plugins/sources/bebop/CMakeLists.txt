@@ -37,11 +37,18 @@ yolotag_add_plugin(bebop source CORE_SOURCES src/vehicle_telemetry.cpp src/comma
 # The simulated drone (yolotag-bebop-sim), the loopback tests against it and the speed
 # benchmark are in cli/bebop_sim/: they also need the sim source's renderer.
 
-# A short libFuzzer run of the five protocol fuzz targets (about 50 s of fuzzing plus their
-# build with clang); skipped where Debian's clang is missing.
-find_program(YOLOTAG_CLANGXX clang++)
-if(YOLOTAG_BUILD_TESTS AND YOLOTAG_CLANGXX)
+# The five protocol fuzz targets and their short libFuzzer run (8 s each), in the sanitizer
+# tree only (-DYOLOTAG_SANITIZE=address with clang: framework/cmake/YolotagSanitizers.cmake),
+# where the protocol library is already instrumented for ASan, UBSan and libFuzzer's coverage.
+if(YOLOTAG_BUILD_TESTS AND YOLOTAG_FUZZ)
+  set(bebop_fuzz_targets arnetworkal discovery rtp arstream1 rtcp)
+  foreach(t ${bebop_fuzz_targets})
+    add_executable(fuzz_${t} fuzz/fuzz_${t}.cpp)
+    target_link_libraries(fuzz_${t} PRIVATE yolotag_bebop_protocol)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    yolotag_target_defaults(fuzz_${t})
+  endforeach()
   add_test(NAME test_bebop_fuzz_short
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 10 ${CMAKE_BINARY_DIR}/fuzz)
-  set_tests_properties(test_bebop_fuzz_short PROPERTIES TIMEOUT 600 ENVIRONMENT CXX_FUZZ=${YOLOTAG_CLANGXX})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 8 ${CMAKE_BINARY_DIR}/fuzz ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(test_bebop_fuzz_short PROPERTIES TIMEOUT 300)
 endif()

@@ -1,0 +1,33 @@
+# Sanitizer builds (not installed with the SDK). -DYOLOTAG_SANITIZE=address or =thread instruments
+# every target of this build tree; .ci/sanitize configures the two trees CI runs.
+#   address: AddressSanitizer + UndefinedBehaviorSanitizer, every UB report fatal
+#            (-fno-sanitize-recover=undefined), so a finding fails the test that hit it. With
+#            clang the code is also instrumented for libFuzzer's coverage
+#            (-fsanitize=fuzzer-no-link), and tests/fuzz builds the fuzz targets against these
+#            very libraries instead of compiling the framework a second time.
+#   thread:  ThreadSanitizer, for the runner / queue / stage tests (.ci/sanitize builds only
+#            those targets).
+# A test whose assertion is a wall-clock speed bound (an FPS floor) may carry the CTest label
+# `timing`: under a sanitizer such a bound means nothing (ASan slows code about 2x, TSan 5-15x),
+# so the sanitizer trees leave the label out (ctest -LE timing) and the normal tree runs it.
+set(YOLOTAG_SANITIZE "" CACHE STRING "Instrument the build: '' (none), 'address' (ASan+UBSan), 'thread' (TSan)")
+set_property(CACHE YOLOTAG_SANITIZE PROPERTY STRINGS "" address thread)
+set(YOLOTAG_FUZZ OFF)
+# The flags a project built against this tree's SDK needs too (tests/framework/sdk_example_test.sh).
+set(YOLOTAG_SANITIZE_FLAGS "")
+if(YOLOTAG_SANITIZE STREQUAL "address")
+  set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  set(YOLOTAG_SANITIZE_FLAGS "-fsanitize=address,undefined")
+  add_compile_options(${san} -fno-omit-frame-pointer)
+  add_link_options(${san})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+    set(YOLOTAG_FUZZ ON)
+  endif()
+elseif(YOLOTAG_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  set(YOLOTAG_SANITIZE_FLAGS "-fsanitize=thread")
+elseif(NOT YOLOTAG_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "YOLOTAG_SANITIZE must be '', 'address' or 'thread', not '${YOLOTAG_SANITIZE}'")
+endif()

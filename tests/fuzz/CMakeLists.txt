@@ -1,5 +1,5 @@
 # libFuzzer targets for the parsers and loaders (pipeline YAML + --set through the validator,
-# camera_info, map, the eval tools' CSV/TUM readers),
+# camera_info, map, the eval tools' CSV/TUM readers, the bag source, the yolov8 model loader),
 # and their short run in CI. They are built only in the sanitizer tree (-DYOLOTAG_SANITIZE=address
 # with clang, see framework/cmake/YolotagSanitizers.cmake), whose libraries are already
 # instrumented for ASan + UBSan and libFuzzer's coverage: the targets link those libraries and
@@ -27,6 +27,17 @@ yolotag_fuzz_target(pipeline)
 yolotag_fuzz_target(camera_info)
 yolotag_fuzz_target(map)
 yolotag_fuzz_target(trajectory LIBRARIES yolotag_eval)
+# The yolov8 detector's model loading (its plugin, loaded from the build's plugin folder);
+# seeds: corpus/onnx (tiny models made by make_onnx_seeds.py).
+yolotag_fuzz_target(onnx LIBRARIES opencv_core DEPENDS yolotag_detector_yolov8)
+# The bag source (its plugin); seeds: bags written by rosbag's writer (fuzz_bag_seeds).
+if(YOLOTAG_ROS_FOUND)
+  yolotag_fuzz_target(bag DEPENDS yolotag_source_bag)
+  add_executable(fuzz_bag_seeds fuzz_bag_seeds.cpp)
+  target_link_libraries(fuzz_bag_seeds PRIVATE yolotag_ros_testing)
+  yolotag_target_defaults(fuzz_bag_seeds)
+  add_dependencies(fuzz_bag fuzz_bag_seeds)
+endif()
 get_property(fuzz_targets GLOBAL PROPERTY YOLOTAG_FUZZ_TARGETS)
 
 # The short run in CI: 10 s per target (the whole test about a minute; with the bebop protocol

@@ -1,9 +1,9 @@
 // libFuzzer target: the yolov8 detector's model loading on a mutated ONNX file and sidecar. The
 // input is split at the separator line below: before it, the ONNX bytes (MODEL.onnx); after it,
 // the sidecar YAML (MODEL.yaml beside it; no separator: no sidecar, the plugin infers the
-// layout). The plugin is loaded from the build's plugin folder and configured as a pipeline
-// would (sidecar, OpenCV's importer, the first inference, the output checks); when it
-// configures, it detects on one frame. Every input must end in a yolotag::Error (ConfigError,
+// layout and is given input_size: [64, 64]). The plugin is loaded from the build's plugin
+// folder and configured as a pipeline would (sidecar, OpenCV's importer, the first inference,
+// the output checks); when it configures, it detects on one frame. Every input must end in a yolotag::Error (ConfigError,
 // StageError) or a configured detector: anything else (a crash, another exception, a hang, a
 // memory blow-up) is a finding. Seeds: tests/fuzz/corpus/onnx (make_onnx_seeds.py).
 #include <unistd.h>
@@ -68,8 +68,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fs::remove(sidecar, ec);
   if (sep != std::string::npos) write(sidecar, input.substr(sep + sizeof kSeparator - 1));
   try {
-    const yolotag::StageConfig config = yolotag::load_stage_text(
-        "plugin: yolov8\nmodel: " + model.string() + "\n", yolotag::PluginKind::kDetector, workdir(), registry());
+    // Without a sidecar the plugin needs the input size (and infers the layout from the outputs).
+    const std::string yaml = "plugin: yolov8\nmodel: " + model.string() + "\n" +
+                             (sep == std::string::npos ? "input_size: [64, 64]\n" : "");
+    const yolotag::StageConfig config =
+        yolotag::load_stage_text(yaml, yolotag::PluginKind::kDetector, workdir(), registry());
     yolotag::StageEnvironment env;
     env.pipeline_dir = workdir();
     auto detector = yolotag::make_stage<yolotag::Detector>(config, env);

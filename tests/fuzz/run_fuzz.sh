@@ -2,7 +2,8 @@
 # Runs libFuzzer targets built in the sanitizer tree (tests/fuzz/CMakeLists.txt) for SECONDS each
 # from their seed corpus (the repository's own files, see seed()), and fails if one finds a crash,
 # a leak, an input slower than -timeout or memory above -rss_limit_mb.
-# usage: run_fuzz.sh SECONDS OUT_DIR BIN_DIR TARGET...   (env FUZZ_TIMEOUT: -timeout, default 10 s)
+# usage: run_fuzz.sh SECONDS OUT_DIR BIN_DIR TARGET...
+#   env FUZZ_TIMEOUT: -timeout (default 10 s); FUZZ_NICE: run the fuzzer (only) at this niceness
 #   e.g. run_fuzz.sh 10 build-asan/fuzz_parsers build-asan/bin pipeline camera_info map trajectory
 # Each target's corpus (OUT_DIR/corpus_T) grows from run to run; its log is OUT_DIR/fuzz_T.log and a
 # failing input OUT_DIR/crash-* (or leak-, timeout-, oom-). docs/reliability.md records long runs
@@ -41,7 +42,7 @@ for t in "$@"; do
   mkdir -p "$out/corpus_$t"
   # -rss_limit_mb and -timeout: unbounded memory or a hang counts as a failure (libFuzzer's
   # -malloc_limit_mb defaults to the rss limit: one allocation above it is a failure too).
-  if ! "$bin/fuzz_$t" -artifact_prefix="$out/$t-" -max_total_time="$secs" -rss_limit_mb=1024 -timeout="${FUZZ_TIMEOUT:-10}" \
+  if ! ${FUZZ_NICE:+nice -n "$FUZZ_NICE"} "$bin/fuzz_$t" -artifact_prefix="$out/$t-" -max_total_time="$secs" -rss_limit_mb=1024 -timeout="${FUZZ_TIMEOUT:-10}" \
       -max_len="$(max_len "$t")" -print_final_stats=1 "$out/corpus_$t" "$(seed "$t")" > "$out/fuzz_$t.log" 2>&1; then
     echo "fuzz_$t: FAILED (see $out/fuzz_$t.log)"; tail -40 "$out/fuzz_$t.log"; status=1
   else

@@ -3,7 +3,7 @@
 # Decoding, metadata, region decoding (shared apriltag library) and corner refinement are the
 # core, which the plugin, its tests and the tools share.
 yolotag_add_plugin(yolov8 detector
-  CORE_SOURCES src/model_spec.cpp src/decode.cpp src/region_decoder.cpp src/corner_refine.cpp
+  CORE_SOURCES src/model_spec.cpp src/onnx_check.cpp src/decode.cpp src/region_decoder.cpp src/corner_refine.cpp
   LIBRARIES opencv_core opencv_imgproc opencv_dnn yaml-cpp yolotag_apriltag yolotag_common
   TESTS tests/test_yolov8_decode.cpp tests/test_yolov8_regions.cpp tests/test_yolov8_detector.cpp
         tests/test_yolov8_code_reader.cpp tests/test_yolov8_agnostic.cpp

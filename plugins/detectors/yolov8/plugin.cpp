@@ -7,6 +7,8 @@
 // the marker only when a code of the family matches; its id never comes from the class.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +21,7 @@
 #include "corner_refine.hpp"
 #include "decode.hpp"
 #include "model_spec.hpp"
+#include "onnx_check.hpp"
 #include "region_decoder.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/families.hpp"
@@ -99,6 +102,18 @@ class Yolov8Detector final : public Detector {
         spec_ = yv::load_model_spec(meta);
       } catch (const std::exception& e) {
         throw ConfigError("metadata", e.what());
+      }
+    }
+    {
+      // OpenCV's importer reads tensors past their end when a shape claims more data than the
+      // file holds (a heap overflow on a damaged file): the structure is checked first.
+      std::ifstream in(model, std::ios::binary);
+      if (!in) throw ConfigError("model", "cannot read " + model.string());
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      try {
+        yv::check_onnx_structure(bytes);
+      } catch (const std::runtime_error& e) {
+        throw ConfigError("model", model.string() + " is not a valid ONNX model: " + e.what());
       }
     }
     try {

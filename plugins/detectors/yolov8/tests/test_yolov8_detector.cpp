@@ -218,4 +218,19 @@ TEST(Yolov8Detector, BadParametersAreNamed) {
   expect_key("plugin: yolov8\nlayout: detect\nmodel: " + kModel, "layout");
 }
 
+// A model whose weight tensor declares 120 bytes and holds 24 (one bit flipped, found by
+// tests/fuzz fuzz_onnx): OpenCV's importer copied 120 bytes out of the 24-byte buffer (a heap
+// overflow under ASan). The plugin checks the file's structure first and names the tensor.
+TEST(Yolov8Detector, ADamagedModelIsAConfigurationErrorNamingTheTensor) {
+  const std::string damaged = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/damaged_raw_data.onnx";
+  try {
+    PluginHarness h("plugin: yolov8\ninput_size: [64, 64]\nmodel: " + damaged, PluginKind::kDetector);
+    ADD_FAILURE() << "the damaged model was accepted";
+  } catch (const yolotag::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("model"), std::string::npos) << what;
+    EXPECT_NE(what.find("tensor 'cls32_w': raw_data holds 24 bytes, its shape and type need 120"), std::string::npos) << what;
+  }
+}
+
 }  // namespace

@@ -33,6 +33,13 @@ seed() {  # seed corpus of a target from the repository's files
   echo "$d"
 }
 
+# -timeout per target: 10 s, but 30 s for bag: every rosbag::Bag() builds a pluginlib class
+# loader, which crawls the ROS package path for manifests (about 1 s of CPU per open, far more on
+# a loaded machine; the unchanged seed bag hit 30 s at nice 19 under load 30). A hang still fails.
+timeout_of() {
+  case $1 in bag) echo "${FUZZ_TIMEOUT:-30}" ;; *) echo "${FUZZ_TIMEOUT:-10}" ;; esac
+}
+
 max_len() {
   case $1 in bag) echo 65536 ;; onnx) echo 65536 ;; *) echo 16384 ;; esac
 }
@@ -42,7 +49,7 @@ for t in "$@"; do
   mkdir -p "$out/corpus_$t"
   # -rss_limit_mb and -timeout: unbounded memory or a hang counts as a failure (libFuzzer's
   # -malloc_limit_mb defaults to the rss limit: one allocation above it is a failure too).
-  if ! ${FUZZ_NICE:+nice -n "$FUZZ_NICE"} "$bin/fuzz_$t" -artifact_prefix="$out/$t-" -max_total_time="$secs" -rss_limit_mb=1024 -timeout="${FUZZ_TIMEOUT:-10}" \
+  if ! ${FUZZ_NICE:+nice -n "$FUZZ_NICE"} "$bin/fuzz_$t" -artifact_prefix="$out/$t-" -max_total_time="$secs" -rss_limit_mb=1024 -timeout="$(timeout_of "$t")" \
       -max_len="$(max_len "$t")" -print_final_stats=1 "$out/corpus_$t" "$(seed "$t")" > "$out/fuzz_$t.log" 2>&1; then
     echo "fuzz_$t: FAILED (see $out/fuzz_$t.log)"; tail -40 "$out/fuzz_$t.log"; status=1
   else

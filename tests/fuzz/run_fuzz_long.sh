@@ -1,7 +1,7 @@
 #!/bin/bash
 # The long fuzz run docs/reliability.md records: each target for SECONDS (default 600), one at a
 # time, at the lowest CPU priority, from the sanitizer tree's binaries (.ci/sanitize asan builds
-# them), with the CI run's limits (-rss_limit_mb=1024) and a 30 s -timeout (on a loaded machine a
+# them), with the CI run's limits (-rss_limit_mb=1024) and a 30 s -timeout (env FUZZ_TIMEOUT; on a loaded machine a
 # slow input is not a hang). Prints one markdown table row per target: executions, final coverage
 # (libFuzzer's cov and ft), corpus size, peak RSS, the CPU time the target got (at nice 19 on a
 # busy machine, far less than the wall time), result. `bebop` runs the five bebop protocol
@@ -34,6 +34,6 @@ for t in $targets; do
     for b in arnetworkal discovery rtp arstream1 rtcp; do row "$b" "$out/bebop/fuzz_$b.log" "$out/bebop/corpus_$b" "$st"; done
     continue
   fi
-  FUZZ_NICE=19 FUZZ_TIMEOUT=30 /usr/bin/time -f "%U %S" -o "$out/$t.cpu" bash "$here/run_fuzz.sh" "$secs" "$out" "$build/bin" "$t" > "$out/$t.txt" 2>&1
+  FUZZ_NICE=19 FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-30} /usr/bin/time -f "%U %S" -o "$out/$t.cpu" bash "$here/run_fuzz.sh" "$secs" "$out" "$build/bin" "$t" > "$out/$t.txt" 2>&1
   row "$t" "$out/fuzz_$t.log" "$out/corpus_$t" $? "$out/$t.cpu"
 done

@@ -13,6 +13,8 @@ secs=$1; out=$2; bin=$3; shift 3
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 mkdir -p "$out"
+# Leaks inside system libraries that are not ours, each with its reason (as .ci/sanitize sets it).
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$repo/.ci/sanitizers/lsan.supp:print_suppressions=0}"
 
 seed() {  # seed corpus of a target from the repository's files
   local t=$1; local d="$out/seed_$t"; rm -rf "$d"; mkdir -p "$d"

@@ -155,7 +155,22 @@ std::vector<Candidate> decode_ultralytics(const cv::Mat& output, int nc, int nkp
   return out;
 }
 
+namespace {
+// A network with damaged weights can output NaN or infinity (found by fuzz_onnx: a NaN box reached
+// the region decoder's float-to-int crop, undefined behaviour); such a candidate is no detection.
+bool finite(const Candidate& x) {
+  if (!std::isfinite(x.score) || !std::isfinite(x.box.x) || !std::isfinite(x.box.y) || !std::isfinite(x.box.width) ||
+      !std::isfinite(x.box.height))
+    return false;
+  if (x.has_kpts)
+    for (int k = 0; k < 4; ++k)
+      if (!std::isfinite(x.kpts[k].x) || !std::isfinite(x.kpts[k].y) || !std::isfinite(x.kvis[k])) return false;
+  return true;
+}
+}  // namespace
+
 std::vector<Candidate> nms(std::vector<Candidate> c, float iou_threshold, bool class_aware, std::size_t max_det) {
+  c.erase(std::remove_if(c.begin(), c.end(), [](const Candidate& x) { return !finite(x); }), c.end());
   std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   std::vector<Candidate> kept;
   for (const Candidate& x : c) {

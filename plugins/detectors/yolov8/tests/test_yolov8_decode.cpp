@@ -2,6 +2,7 @@
 // tests/data/decode_reference.txt by tests/make_decode_reference.py); the ultralytics layouts,
 // class-aware NMS, letterboxing and the model sidecar.
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -139,6 +140,19 @@ TEST(Yolov8Decode, ClassAwareNmsKeepsOtherClassesAndDropsSameClassOverlaps) {
   EXPECT_FLOAT_EQ(kept[2].score, 0.4f);
   EXPECT_EQ(yv::nms(c, 0.5f, false, 10).size(), 2u);
   EXPECT_EQ(yv::nms(c, 0.5f, true, 2).size(), 2u);
+}
+
+// A damaged network can output NaN or infinity (fuzz_onnx: a NaN box reached the region
+// decoder's float-to-int crop); such candidates are no detections.
+TEST(Yolov8Decode, NmsDropsCandidatesWithANonFiniteBoxScoreOrKeypoint) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::vector<yv::Candidate> c = {cand(nan, 0, 10, 0, 0.9f), cand(0, 0, 10, 0, nan), cand(0, inf, 10, 0, 0.8f),
+                                  cand(50, 50, 10, 0, 0.4f), cand(80, 80, 10, 0, 0.7f)};
+  c[4].has_kpts = true;
+  c[4].kpts[2].x = nan;
+  const auto kept = yv::nms(c, 0.5f, true, 10);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_FLOAT_EQ(kept[0].score, 0.4f);
 }
 
 TEST(Yolov8Decode, LetterboxMatchesTheTrainingRule) {

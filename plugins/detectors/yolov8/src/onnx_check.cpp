@@ -1,7 +1,10 @@
 #include "onnx_check.hpp"
 
 #include <cstdint>
+#include <set>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace yolotag::yolov8 {
 
@@ -180,20 +183,51 @@ void check_attribute(const std::uint8_t* p, std::size_t n, int depth) {
   }
 }
 
+std::string string_field(const std::uint8_t* p, std::size_t n, std::uint32_t number) {
+  Reader r(p, n);
+  std::string out;
+  while (!r.done()) {
+    const Field f = r.next();
+    if (f.number == number && f.wire == 2) out.assign(reinterpret_cast<const char*>(f.data), f.size);
+  }
+  return out;
+}
+
 void check_graph(const std::uint8_t* p, std::size_t n, int depth) {
   if (depth > 8) throw std::runtime_error("subgraphs nested more than 8 deep");
+  // Names a node may read: graph inputs, initializers (first pass: they may follow the nodes in
+  // the file), then the outputs of the nodes before it. OpenCV dereferences a null layer for a
+  // name that is none of these (fuzz_onnx: a SEGV). Subgraphs may read their parent's names:
+  // only the top-level graph is checked for them.
+  std::set<std::string> known;
+  {
+    Reader r(p, n);
+    while (!r.done()) {
+      const Field f = r.next();
+      if (f.wire != 2) continue;
+      if (f.number == 5) {  // initializer
+        check_tensor(f.data, f.size);
+        known.insert(string_field(f.data, f.size, 8));
+      }
+      if (f.number == 11) known.insert(string_field(f.data, f.size, 1));  // input (ValueInfoProto.name)
+    }
+  }
   Reader r(p, n);
   while (!r.done()) {
     const Field f = r.next();
-    if (f.wire != 2) continue;
-    if (f.number == 5) check_tensor(f.data, f.size);  // initializer
-    if (f.number == 1) {                              // node
-      Reader node(f.data, f.size);
-      while (!node.done()) {
-        const Field a = node.next();
-        if (a.number == 5 && a.wire == 2) check_attribute(a.data, a.size, depth);
-      }
+    if (f.wire != 2 || f.number != 1) continue;  // node
+    std::vector<std::string> outputs;
+    Reader node(f.data, f.size);
+    while (!node.done()) {
+      const Field a = node.next();
+      if (a.wire != 2) continue;
+      const std::string name(reinterpret_cast<const char*>(a.data), a.size);
+      if (a.number == 1 && depth == 0 && !name.empty() && !known.count(name))
+        throw std::runtime_error("a node reads '" + name + "', which is no graph input, initializer or earlier node's output");
+      if (a.number == 2) outputs.push_back(name);
+      if (a.number == 5) check_attribute(a.data, a.size, depth);
     }
+    known.insert(outputs.begin(), outputs.end());
   }
 }
 

@@ -3,7 +3,8 @@
 // tensor's declared shape: an initializer whose raw_data is shorter than its dims say is copied
 // past its end (a heap overflow that fuzz_onnx found with one flipped bit). This walks the
 // protobuf (model -> graph -> initializers, nodes -> attributes -> tensors, subgraphs) and checks
-// every tensor's data against its shape and type.
+// every tensor's data against its shape and type, and that every node of the graph reads only
+// names that exist before it (a dangling input made OpenCV dereference a null layer).
 
 #include <string>
 

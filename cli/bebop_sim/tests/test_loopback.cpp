@@ -177,14 +177,16 @@ TEST(BebopLoopback, KilledSimIsLinkLossWithinTimeoutThenReconnects) {
   // Pull until the loss is reported (next_frame keeps trying to reconnect meanwhile, so it is
   // run in a helper thread and the events are watched here).
   std::unique_ptr<bebop::testing::SimProcess> sim2;
-  std::atomic<bool> sim2_started{false};
   double lost_after = -1;
   std::optional<VideoFrame> first_after;
   std::thread puller([&] {
     while (!stop) {
       auto f = link.next_frame();
       if (!f) return;
-      if (sim2_started) {  // a frame from the new simulator
+      // A frame of the new session: the link counts the loss in it. (Not "after sim2 was
+      // started": the new simulator's first frame may arrive before that flag is set, and it is
+      // the one that carries after_link_loss.)
+      if (f->link_losses >= 1) {
         first_after = std::move(f);
         return;
       }
@@ -206,7 +208,6 @@ TEST(BebopLoopback, KilledSimIsLinkLossWithinTimeoutThenReconnects) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_EQ(commands.pcmd_sent(), pcmd_before) << "PCMD sent while the link is down";
   sim2 = std::make_unique<bebop::testing::SimProcess>(sim_args(p, {"--fly", "spiral_eight", "--preset", "clean"}));
-  sim2_started = true;
   const auto restarted = Clock::now();
   while (seconds_since(restarted) < 10 && link.stats().connects < 2)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

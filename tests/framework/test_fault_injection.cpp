@@ -271,7 +271,9 @@ TEST(FaultInjection, SignalsAtFiftyRandomMomentsLeaveAWholeRowPrefixOfTheFullRun
   ASSERT_EQ(test::lines_of(full).size(), 16u) << "0.5 s at 30 FPS";
 
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> when(0.0, full_s);
+  // Over 1.5 times the full run's wall time: on a machine whose load changes, a later start may be
+  // slower than the measured one (a moment after the end meets a finished run: exit 0, full CSV).
+  std::uniform_real_distribution<double> when(0.0, 1.5 * full_s);
   int with_rows = 0, twice_with_rows = 0;
   for (int run = 0; run < 50; ++run) {
     const int sig = run % 4 < 2 ? SIGINT : SIGTERM;

@@ -73,7 +73,14 @@ else:
     drift = max(math.dist(pos(r), p1) for r in hold)
     print("cut + 1 s .. + 2.9 s: max horizontal speed %.3f m/s, drift %.3f m, states %s" % (
         vmax, drift, sorted({r["state"] for r in hold})))
-    if vmax > 0.1: fail.append("not hovering after the cut: %.3f m/s" % vmax)
+    # The drone brakes from its speed at the cut (the last PCMD holds for 0.5 s of drone time, and
+    # where in its 40 Hz cycle the cut falls varies): at cut + 1 s it may still move at ~0.1 m/s
+    # (0.06-0.12 seen); by cut + 1.5 s it must stand.
+    settled = [r for t, r in truth if t_cut + 1.5 <= t <= t_cut + 2.9]
+    vmax_settled = max((speed(r) for r in settled), default=0.0)
+    print("cut + 1.5 s .. + 2.9 s: max horizontal speed %.3f m/s" % vmax_settled)
+    if vmax > 0.2: fail.append("not braking after the cut: %.3f m/s at cut + 1 s or later" % vmax)
+    if vmax_settled > 0.05: fail.append("not hovering after the cut: %.3f m/s" % vmax_settled)
     if drift > 0.1: fail.append("drifted %.3f m while hovering" % drift)
     if any(r["state"] not in ("hovering", "flying") for r in hold): fail.append("left the air before the failsafe")
 land = [t for t, r in truth if t > t_cut and r["state"] == "landing"]

@@ -19,27 +19,17 @@
 #include "yolotag/errors.hpp"
 #include "yolotag/make_stage.hpp"
 #include "yolotag/pipeline_config.hpp"
+#include "fuzz_support.hpp"
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/source.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-const yolotag::PluginRegistry& registry() {
-  static const yolotag::PluginRegistry r = [] {
-    yolotag::PluginRegistry reg;
-    reg.scan({YOLOTAG_FUZZ_PLUGIN_DIR});
-    return reg;
-  }();
-  return r;
-}
+const yolotag::PluginRegistry& registry() { return yolotag::fuzz::plugin_registry(); }
 
 const fs::path& bag_file() {
-  static const fs::path p = [] {
-    fs::path d = fs::temp_directory_path() / ("yolotag_fuzz_bag_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / "input.bag";
-  }();
+  static const fs::path p = yolotag::fuzz::scratch_dir("bag") / "input.bag";
   return p;
 }
 }  // namespace

@@ -22,6 +22,7 @@
 #include "yolotag/errors.hpp"
 #include "yolotag/make_stage.hpp"
 #include "yolotag/pipeline_config.hpp"
+#include "fuzz_support.hpp"
 #include "yolotag/plugin_registry.hpp"
 
 namespace fs = std::filesystem;
@@ -29,23 +30,9 @@ namespace fs = std::filesystem;
 namespace {
 const char kSeparator[] = "\n#--yolotag-fuzz-sidecar--\n";
 
-const yolotag::PluginRegistry& registry() {
-  static const yolotag::PluginRegistry r = [] {
-    yolotag::PluginRegistry reg;
-    reg.scan({YOLOTAG_FUZZ_PLUGIN_DIR});
-    return reg;
-  }();
-  return r;
-}
+const yolotag::PluginRegistry& registry() { return yolotag::fuzz::plugin_registry(); }
 
-const fs::path& workdir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("yolotag_fuzz_onnx_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
-}
+const fs::path& workdir() { return yolotag::fuzz::scratch_dir("onnx"); }
 
 void write(const fs::path& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -10,17 +10,11 @@
 
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
+#include "fuzz_support.hpp"
 #include "yolotag/plugin_registry.hpp"
 
 namespace {
-const yolotag::PluginRegistry& registry() {
-  static const yolotag::PluginRegistry r = [] {
-    yolotag::PluginRegistry reg;
-    reg.scan({YOLOTAG_FUZZ_PLUGIN_DIR});
-    return reg;
-  }();
-  return r;
-}
+const yolotag::PluginRegistry& registry() { return yolotag::fuzz::plugin_registry(); }
 }  // namespace
 
 // The plugins are loaded before fuzzing starts, so that libFuzzer registers their coverage

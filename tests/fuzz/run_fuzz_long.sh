@@ -34,6 +34,6 @@ for t in $targets; do
     for b in arnetworkal discovery rtp arstream1 rtcp; do row "$b" "$out/bebop/fuzz_$b.log" "$out/bebop/corpus_$b" "$st"; done
     continue
   fi
-  FUZZ_NICE=19 FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-30} /usr/bin/time -f "%U %S" -o "$out/$t.cpu" bash "$here/run_fuzz.sh" "$secs" "$out" "$build/bin" "$t" > "$out/$t.txt" 2>&1
+  FUZZ_NICE=${FUZZ_NICE:-19} FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-30} /usr/bin/time -f "%U %S" -o "$out/$t.cpu" bash "$here/run_fuzz.sh" "$secs" "$out" "$build/bin" "$t" > "$out/$t.txt" 2>&1
   row "$t" "$out/fuzz_$t.log" "$out/corpus_$t" $? "$out/$t.cpu"
 done

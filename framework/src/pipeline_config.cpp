@@ -59,6 +59,16 @@ std::vector<std::string> split_path(const std::string& key_path) {
   return parts;
 }
 
+// Why an input file named in the pipeline cannot be read, or "" when it exists. The throwing
+// fs::exists would escape the validator as a filesystem_error on a name the system refuses
+// (a component over NAME_MAX: ENAMETOOLONG, a symlink loop: ELOOP).
+std::string missing_input_reason(const fs::path& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec)) return "";
+  if (ec) return "cannot be opened: " + path.string() + " (" + ec.message() + ")";
+  return "no such file: " + path.string();
+}
+
 // A list index as --set writes it. Nine digits at most: no list is that long, and the check must
 // not overflow std::stoul on "sinks.99999999999999999999".
 bool is_index(const std::string& s) {
@@ -244,8 +254,8 @@ class Validator {
     } else {
       const fs::path path = resolve(cal.Scalar(), "camera.calibration");
       config->camera_calibration = path;
-      if (!fs::exists(path)) {
-        issue(cal, "camera.calibration", "no such file: " + path.string());
+      if (const std::string why = missing_input_reason(path); !why.empty()) {
+        issue(cal, "camera.calibration", why);
       } else {
         try {
           config->camera = std::make_shared<CameraModel>(CameraModel::load_yaml(path));
@@ -285,8 +295,8 @@ class Validator {
     }
     const fs::path path = resolve(node.Scalar(), "map");
     config->map_path = path;
-    if (!fs::exists(path)) {
-      issue(node, "map", "no such file: " + path.string());
+    if (const std::string why = missing_input_reason(path); !why.empty()) {
+      issue(node, "map", why);
       return;
     }
     try {

@@ -118,3 +118,21 @@ TEST(PipelineConfig, ARepeatedKeyAnywhereIsAnErrorAtBothPlaces) {
     EXPECT_NE(m.find("dup.yaml:3:36: duplicate key 'path' (first at dup.yaml:3:23)"), std::string::npos) << m;
   }
 }
+
+// Found by fuzz_pipeline: a path component longer than the file system allows made fs::exists
+// throw std::filesystem::filesystem_error out of the validator (yolotag-run died in
+// std::terminate) instead of a configuration error at the key.
+TEST(PipelineConfig, APathTheSystemRefusesIsAnErrorAtItsKey) {
+  const std::string too_long(300, 'x');  // NAME_MAX is 255
+  try {
+    load_pipeline_text("camera: {calibration: " + too_long + ".yaml}\nmap: " + too_long +
+                           "/m.yaml\nsource: {plugin: test_source}\nsinks: [{plugin: csv, path: o.csv}]\n",
+                       "long.yaml", fs::current_path(), {}, registry());
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("long.yaml:1:23: camera.calibration: cannot be opened: "), std::string::npos) << m;
+    EXPECT_NE(m.find("long.yaml:2:6: map: cannot be opened: "), std::string::npos) << m;
+    EXPECT_NE(m.find("(File name too long)"), std::string::npos) << m;
+  }
+}

@@ -19,7 +19,7 @@ mkdir -p "$out"
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}leak_check_at_exit=0"
 row() {  # target log corpus_dir exit_status [cpu_file]
   local execs cov rss cpu=?
-  [ -n "${5:-}" ] && [ -f "$5" ] && cpu=$(awk '{printf "%.1f s", $1 + $2}' "$5")
+  [ -n "${5:-}" ] && [ -f "$5" ] && cpu=$(tail -1 "$5" | awk '{printf "%.1f s", $1 + $2}')
   execs=$(grep -oE 'stat::number_of_executed_units: +[0-9]+' "$2" | tail -1 | grep -oE '[0-9]+$')
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$2" | tail -1)
   rss=$(grep -oE 'stat::peak_rss_mb: +[0-9]+' "$2" | tail -1 | grep -oE '[0-9]+$')

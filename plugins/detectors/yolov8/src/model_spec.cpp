@@ -18,7 +18,8 @@ const char* to_string(Layout layout) {
 std::filesystem::path sidecar_path(const std::filesystem::path& onnx_path) {
   std::filesystem::path p = onnx_path;
   p.replace_extension(".yaml");
-  return std::filesystem::exists(p) ? p : std::filesystem::path();
+  std::error_code ec;  // a name the system refuses (ENAMETOOLONG) has no sidecar either
+  return std::filesystem::exists(p, ec) ? p : std::filesystem::path();
 }
 
 ModelSpec load_model_spec(const std::filesystem::path& path) {

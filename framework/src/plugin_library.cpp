@@ -19,7 +19,11 @@ bool valid_name(const char* name) {
 namespace {
 void* open_handle(const std::string& path) {
   // RTLD_LOCAL: two plugins may use different versions of the same helper symbols.
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // RTLD_NODELETE: a plugin, once loaded, stays for the life of the process (GStreamer's habit).
+  // What plugins pull in is not safe to unload: OpenCV's imgcodecs brings GDAL, GDCM and OpenEXR,
+  // whose static caches are lost when the last plugin using them goes (LeakSanitizer reports
+  // them as leaks once unmapped), and roscpp keeps threads running after its last stage.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   if (handle == nullptr) {
     const char* why = dlerror();
     throw LibraryOpenError(path, std::string("dlopen failed: ") + (why ? why : "unknown error"));

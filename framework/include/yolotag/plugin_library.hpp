@@ -1,6 +1,7 @@
 #pragma once
-// One loaded plugin library. Objects it creates hold a reference to it, so the library is
-// never unloaded while one of its objects lives (pluginlib's habit).
+// One loaded plugin library. Objects it creates hold a reference to it (pluginlib's habit); the
+// library is opened RTLD_NODELETE, so it stays loaded for the life of the process even after
+// the last reference (plugin_library.cpp says why).
 
 #include <filesystem>
 #include <memory>
@@ -14,7 +15,7 @@ namespace yolotag {
 
 class PluginLibrary;
 
-// Deletes a stage, then releases its library (the last stage of a library unloads it).
+// Deletes a stage, then releases its reference to its library.
 struct StageDeleter {
   std::shared_ptr<const PluginLibrary> library;
   void operator()(Stage* stage) {

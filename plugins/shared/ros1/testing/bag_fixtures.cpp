@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -36,7 +37,11 @@ Eigen::Isometry3d truth_at(double t) {
 
 void write_bag(const SyntheticBag& spec) {
   rosbag::Bag bag(spec.path, rosbag::bagmode::Write);
-  bag.setCompression(rosbag::compression::LZ4);
+  if (spec.compression != "none" && spec.compression != "lz4" && spec.compression != "bz2")
+    throw std::invalid_argument("SyntheticBag: compression '" + spec.compression + "' is none of none, lz4, bz2");
+  bag.setCompression(spec.compression == "none"  ? rosbag::compression::Uncompressed
+                     : spec.compression == "bz2" ? rosbag::compression::BZ2
+                                                 : rosbag::compression::LZ4);
   bag.setChunkThreshold(spec.chunk_bytes);
   // Messages are written in stamp order, as a recorder would: ground truth interleaved.
   const double gt_dt = 1.0 / spec.gt_rate;

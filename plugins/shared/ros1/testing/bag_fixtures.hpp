@@ -22,8 +22,9 @@ struct SyntheticBag {
   double gt_start = 99.0, gt_end = 101.0;  // ground truth covers [gt_start, gt_end]
   bool camera_info = false;
   int width = 32, height = 24;
-  // Small LZ4 chunks, so that damage hits one chunk and the chunks before it stay readable.
+  // Small chunks, so that damage hits one chunk and the chunks before it stay readable.
   unsigned chunk_bytes = 4096;
+  std::string compression = "lz4";       // the chunks': none, lz4 or bz2
 };
 
 // The pattern of frame k, CV_8UC3 BGR (or CV_8UC1 for mono8).

@@ -1,7 +1,7 @@
 #include "bag_source.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -9,6 +9,7 @@
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
+#include "bag_file_check.hpp"
 #include "bag_inventory.hpp"
 #include "gt_messages.hpp"
 #include "yolotag/errors.hpp"
@@ -82,31 +83,51 @@ void BagSource::configure(const Params& params, const StageContext& context) {
   use_header_stamp_ = params.get_string("stamp") == "header";
   if (image_topic_.empty()) throw ConfigError("image_topic", "must name a topic");
 
-  {
-    // Not a bag at all: say so, rather than pass it to rosbag (whose reindex answered a random
-    // file with a Python traceback).
-    char magic[13] = {};
-    std::ifstream in(path, std::ios::binary);
-    in.read(magic, sizeof magic);
-    if (std::string(magic, static_cast<std::size_t>(in.gcount())) != "#ROSBAG V2.0\n")
-      throw ConfigError("path", "'" + bag_name_ + "' is not a ROS bag (it does not start with '#ROSBAG V2.0')");
-  }
+  // rosbag trusts the file's lengths (a damaged bag made it read past a heap block): every
+  // record is checked first (bag_file_check.hpp), and so is the reindexed copy of a truncated
+  // bag before rosbag opens it.
+  BagFileState state;
   try {
-    bag_ = std::make_unique<rosbag::Bag>(path.string(), rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
+    state = check_bag_file(path);
+  } catch (const std::runtime_error& e) {  // BagDamaged, or a file that cannot be read
+    throw ConfigError("path", e.what());
+  }
+  std::string damage = state.reason;
+  if (!state.truncated) {
+    try {
+      bag_ = std::make_unique<rosbag::Bag>(path.string(), rosbag::bagmode::Read);
+    } catch (const rosbag::BagException& e) {
+      damage = e.what();  // something the check lets pass: recovery may still read it
+    }
+  }
+  if (!bag_) {
     if (!params.get_bool("recover_truncated")) {
-      throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read: " + e.what() +
+      throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read: " + damage +
                                     " (truncated or unindexed? `rosbag reindex` may recover it)");
     }
     try {
       recovered_ = std::make_unique<RecoveredBag>(path);
+      state = check_bag_file(recovered_->path());
+      if (state.truncated) throw std::runtime_error("the reindexed copy is incomplete: " + state.reason);
       bag_ = std::make_unique<rosbag::Bag>(recovered_->path().string(), rosbag::bagmode::Read);
     } catch (const std::exception& e2) {
-      throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read (" + e.what() +
+      throw ConfigError("path", "bag '" + bag_name_ + "' cannot be read (" + damage +
                                     ") and could not be recovered: " + e2.what());
     }
-    context.warn("bag '" + bag_name_ + "' is damaged (" + e.what() +
+    context.warn("bag '" + bag_name_ + "' is damaged (" + damage +
                  "); reading the messages before the damage from a reindexed copy");
+  }
+  // A damaged chunk: rosbag reads a chunk only for a message in it, so every view below ends
+  // before the chunk's first message and rosbag never touches it.
+  ros::Time read_until = ros::TIME_MAX;
+  if (state.damaged_chunk) {
+    damaged_chunk_ = state.damaged_chunk->reason;
+    // (nsec clamped: a damaged time must not make ros::Time throw)
+    const ros::Time t(state.damaged_chunk->sec, std::min<std::uint32_t>(state.damaged_chunk->nsec, 999999999));
+    if (t <= ros::TIME_MIN) throw ConfigError("path", damaged_chunk_ + " (no message comes before it)");
+    read_until = t - ros::Duration(0, 1);
+    context.warn(damaged_chunk_ + "; reading the messages before t = " + fmt_t(ros1::to_seconds(t)) +
+                 " (bag time)");
   }
 
   const BagInventory inventory(*bag_);
@@ -156,13 +177,17 @@ void BagSource::configure(const Params& params, const StageContext& context) {
                                    "' (" + fmt_t(duration) + " s long)");
   }
   const ros::Time t0 = ros1::to_ros_time(inventory.begin_s() + start);
-  const ros::Time t1 = end ? ros1::to_ros_time(inventory.begin_s() + *end) : ros::TIME_MAX;
+  const ros::Time t1 = std::min(end ? ros1::to_ros_time(inventory.begin_s() + *end) : ros::TIME_MAX, read_until);
+  read_until_ = read_until;
 
   if (!gt_topic_.empty()) load_ground_truth(*bag_, context);
   if (!camera_info_topic_.empty()) load_camera_info(*bag_, context);
 
   view_ = std::make_unique<rosbag::View>(*bag_, rosbag::TopicQuery(image_topic_), t0, t1);
   frame_count_ = view_->size();
+  if (frame_count_ == 0 && !damaged_chunk_.empty()) {
+    throw ConfigError("path", damaged_chunk_ + " (" + where(image_topic_) + " has no message before it)");
+  }
   if (frame_count_ == 0) {
     throw ConfigError(params.has("end") ? "end" : "start",
                       where(image_topic_) + " has no message between " + fmt_t(start) + " s and " +
@@ -184,7 +209,7 @@ void BagSource::configure(const Params& params, const StageContext& context) {
 void BagSource::load_ground_truth(const rosbag::Bag& bag, const StageContext& context) {
   // All of it, up front: a frame needs the sample after its stamp, which may lie anywhere
   // later in the bag, and poses are small (10 minutes at 200 Hz: 120k samples, 7 MB).
-  rosbag::View view(bag, rosbag::TopicQuery(gt_topic_));
+  rosbag::View view(bag, rosbag::TopicQuery(gt_topic_), ros::TIME_MIN, read_until_);
   std::size_t index = 0;
   try {
     for (auto it = view.begin(); it != view.end(); ++it, ++index) {
@@ -203,8 +228,9 @@ void BagSource::load_ground_truth(const rosbag::Bag& bag, const StageContext& co
 }
 
 void BagSource::load_camera_info(const rosbag::Bag& bag, const StageContext& context) {
-  rosbag::View view(bag, rosbag::TopicQuery(camera_info_topic_));
+  rosbag::View view(bag, rosbag::TopicQuery(camera_info_topic_), ros::TIME_MIN, read_until_);
   try {
+    if (view.size() == 0) throw std::invalid_argument("no message before the damaged chunk (" + damaged_chunk_ + ")");
     auto info = view.begin()->instantiate<sensor_msgs::CameraInfo>();
     if (!info) throw std::invalid_argument("not a sensor_msgs/CameraInfo");
     camera_ = std::make_shared<CameraModel>(ros1::from_camera_info(*info));
@@ -263,6 +289,11 @@ std::optional<Frame> BagSource::next() {
   if (done_) return std::nullopt;
   if (it_ == view_->end()) {
     done_ = true;
+    if (!damaged_chunk_.empty()) {
+      throw StageError(stage_, where(image_topic_) + ": the bag ends early, at a damaged chunk (" + damaged_chunk_ +
+                                   "); " + std::to_string(delivered_) + " frames before it were delivered" +
+                                   (delivered_ ? " (last at t = " + fmt_t(last_t_) + " s)" : ""));
+    }
     if (recovered_) {
       throw StageError(stage_, where(image_topic_) + ": the bag is truncated; it ends after " +
                                    std::to_string(delivered_) + " frames (last at t = " +

@@ -46,6 +46,8 @@ class BagSource : public Source {
   double rate_ = 0.0;
 
   std::unique_ptr<RecoveredBag> recovered_;  // set when the bag had to be reindexed
+  std::string damaged_chunk_;  // the check's reason, when the bag is read up to a damaged chunk
+  ros::Time read_until_ = ros::TIME_MAX;  // the views' end: before a damaged chunk
   std::unique_ptr<rosbag::Bag> bag_;
   std::unique_ptr<rosbag::View> view_;
   rosbag::View::iterator it_;

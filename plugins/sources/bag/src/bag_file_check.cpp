@@ -303,18 +303,30 @@ std::uint32_t Walker::check_connection(const Region& r, const Record& rec) const
 std::vector<std::uint8_t> Walker::decompress(const Region& file, const Chunk& c) const {
   std::vector<std::uint8_t> in(c.data_len);
   file_.read(c.data_pos, in.data(), in.size());
-  std::vector<std::uint8_t> out;
-  // The size field bounds the output (rosbag allocates that much and decompresses into it); the
-  // output is grown as it comes, so a damaged size field does not allocate by itself.
-  out.reserve(std::min<std::size_t>(c.size, std::size_t{16} << 20));
-  std::vector<std::uint8_t> buf(std::size_t{64} << 10);
+  // The size field bounds the output (rosbag allocates that much and decompresses into it). The
+  // output grows as it comes (doubling, up to the size field), so a damaged size field does not
+  // allocate by itself; a byte past it goes to `spill` and is an error.
+  std::vector<std::uint8_t> out(std::min<std::size_t>(c.size, std::size_t{1} << 20));
+  std::size_t have = 0;
+  std::uint8_t spill[1];
   const std::string kind = "chunk";
-  auto append = [&](std::size_t produced) {
-    if (produced > c.size - out.size()) {
+  // Where the decoder writes next, and how much room it has there.
+  auto room = [&](std::uint8_t** dst, std::size_t* cap) {
+    if (have == out.size() && out.size() < c.size) out.resize(std::min<std::size_t>(c.size, 2 * out.size()));
+    if (have < out.size()) {
+      *dst = out.data() + have;
+      *cap = out.size() - have;
+    } else {
+      *dst = spill;
+      *cap = sizeof spill;
+    }
+  };
+  auto produced = [&](const std::uint8_t* dst, std::size_t count) {
+    if (dst == spill && count > 0) {
       fail(file, c.pos, kind, "its " + c.compression + " data decompresses to more than its 'size' field's " +
                                   n(c.size) + " bytes");
     }
-    out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(produced));
+    have += count;
   };
   std::size_t left = in.size();
   if (c.compression == "lz4") {
@@ -325,12 +337,14 @@ std::vector<std::uint8_t> Walker::decompress(const Region& file, const Chunk& c)
     const std::uint8_t* src = in.data();
     std::size_t more = 1;
     while (true) {
-      std::size_t dst_size = buf.size(), src_size = left;
-      more = LZ4F_decompress(ctx.get(), buf.data(), &dst_size, src, &src_size, nullptr);
+      std::uint8_t* dst = nullptr;
+      std::size_t dst_size = 0, src_size = left;
+      room(&dst, &dst_size);
+      more = LZ4F_decompress(ctx.get(), dst, &dst_size, src, &src_size, nullptr);
       if (LZ4F_isError(more)) {
         fail(file, c.pos, kind, std::string("its lz4 data is damaged (") + LZ4F_getErrorName(more) + ")");
       }
-      append(dst_size);
+      produced(dst, dst_size);
       src += src_size;
       left -= src_size;
       if (more == 0 || (src_size == 0 && dst_size == 0)) break;
@@ -343,25 +357,28 @@ std::vector<std::uint8_t> Walker::decompress(const Region& file, const Chunk& c)
     s.next_in = reinterpret_cast<char*>(in.data());
     s.avail_in = static_cast<unsigned>(in.size());
     while (true) {
-      s.next_out = reinterpret_cast<char*>(buf.data());
-      s.avail_out = static_cast<unsigned>(buf.size());
+      std::uint8_t* dst = nullptr;
+      std::size_t cap = 0;
+      room(&dst, &cap);
+      s.next_out = reinterpret_cast<char*>(dst);
+      s.avail_out = static_cast<unsigned>(cap);
       const unsigned in_before = s.avail_in;
       const int rc = BZ2_bzDecompress(&s);
       if (rc != BZ_OK && rc != BZ_STREAM_END) {
         fail(file, c.pos, kind, "its bz2 data is damaged (libbz2 error " + std::to_string(rc) + ")");
       }
-      const std::size_t produced = buf.size() - s.avail_out;
-      append(produced);
+      const std::size_t got = cap - s.avail_out;
+      produced(dst, got);
       if (rc == BZ_STREAM_END) break;
-      if (s.avail_in == in_before && produced == 0) fail(file, c.pos, kind, "its bz2 data ends before its bz2 stream does");
+      if (s.avail_in == in_before && got == 0) fail(file, c.pos, kind, "its bz2 data ends before its bz2 stream does");
     }
     left = s.avail_in;
   }
   if (left != 0) {
     fail(file, c.pos, kind, n(left) + " bytes of its data follow the end of its " + c.compression + " stream");
   }
-  if (out.size() != c.size) {
-    fail(file, c.pos, kind, "its " + c.compression + " data decompresses to " + n(out.size()) +
+  if (have != c.size) {
+    fail(file, c.pos, kind, "its " + c.compression + " data decompresses to " + n(have) +
                                 " bytes, its 'size' field says " + n(c.size));
   }
   return out;

@@ -3,7 +3,10 @@
 // rosbag reads them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include <rosbag/bag.h>
+#include <rosbag/view.h>
 
 #include "bag_file_check.hpp"
 #include "bag_fixtures.hpp"
@@ -373,6 +377,30 @@ TEST_F(BagFileCheckTest, DamagedLz4AndBz2ChunksAreNamed) {
   }
 }
 
+// The chunk header's size field bounds the decompressed data (rosbag decompresses into a buffer
+// of that size).
+TEST_F(BagFileCheckTest, AChunkSizeFieldThatDisagreesWithItsDataIsNamed) {
+  for (const std::string c : {"lz4", "bz2"}) {
+    const std::string file = valid_bag(c + ".bag", c);
+    std::string b = read_bytes(file);
+    const Rec chunk = middle_chunk(records(b));
+    const std::uint64_t size = get(b, chunk.value_at.at("size"), 4);
+    const std::string bad = path("bad_" + c + ".bag");
+    put(b, chunk.value_at.at("size"), size - 1, 4);
+    write_bytes(bad, b);
+    EXPECT_EQ(chunk_damage(bad), "bag " + bad + ": record at byte " + std::to_string(chunk.pos) + " (chunk): its " + c +
+                                     " data decompresses to more than its 'size' field's " + std::to_string(size - 1) +
+                                     " bytes")
+        << c;
+    put(b, chunk.value_at.at("size"), size + 1, 4);
+    write_bytes(bad, b);
+    EXPECT_EQ(chunk_damage(bad), "bag " + bad + ": record at byte " + std::to_string(chunk.pos) + " (chunk): its " + c +
+                                     " data decompresses to " + std::to_string(size) + " bytes, its 'size' field says " +
+                                     std::to_string(size + 1))
+        << c;
+  }
+}
+
 TEST_F(BagFileCheckTest, ATruncatedBagIsTruncationNotDamageAndIsStillRecovered) {
   const std::string file = valid_bag("v.bag", "lz4");
   const std::string b = read_bytes(file);
@@ -436,5 +464,44 @@ TEST_F(BagFileCheckTest, TheFuzzerFindingsAreConfigurationErrors) {
     EXPECT_EQ(damage(file), "bag " + file + want) << name;
     const std::string e = config_error(file, "recover_truncated: false\n");
     EXPECT_NE(e.find("bag " + file + want), std::string::npos) << e;
+  }
+}
+
+// The check's cost (docs: plugins/sources/bag/README.md), not run by default:
+//   test_bag_file_check --gtest_also_run_disabled_tests --gtest_filter='*Cost*'
+// 640x480 bgr8 images in rosbag's default 768 KiB chunks; best of 3 from the page cache; with
+// rosbag's own open and a read of every message for scale.
+TEST_F(BagFileCheckTest, DISABLED_CostPerMegabyte) {
+  for (const std::string c : {"none", "lz4", "bz2"}) {
+    SyntheticBag spec;
+    spec.path = path("large_" + c + ".bag");
+    spec.compression = c;
+    spec.frames = 60;
+    spec.width = 640;
+    spec.height = 480;
+    spec.gt_type = "pose";
+    spec.chunk_bytes = 768 * 1024;
+    write_bag(spec);
+    const double mb = static_cast<double>(fs::file_size(spec.path)) / 1e6;
+    auto best_ms = [](const auto& f) {
+      double best = 1e30;
+      for (int k = 0; k < 3; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      return best;
+    };
+    const double check = best_ms([&] { EXPECT_EQ(damage(spec.path), ""); });
+    const double open = best_ms([&] { rosbag::Bag bag(spec.path, rosbag::bagmode::Read); });
+    const double read = best_ms([&] {
+      rosbag::Bag bag(spec.path, rosbag::bagmode::Read);
+      rosbag::View view(bag);
+      std::size_t bytes = 0;
+      for (const rosbag::MessageInstance& m : view) bytes += m.size();
+      EXPECT_GT(bytes, 0u);
+    });
+    std::printf("%-4s %7.1f MB: check %8.1f ms (%6.2f ms/MB); rosbag open %7.1f ms, open + read all %8.1f ms\n",
+                c.c_str(), mb, check, check / mb, open, read);
   }
 }

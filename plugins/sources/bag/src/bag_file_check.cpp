@@ -192,6 +192,10 @@ class Walker {
   FileBytes file_;
   std::set<std::uint32_t> connections_;     // ids of the index's connection records
   std::map<std::uint64_t, Chunk> chunks_;   // by their offset
+  struct FreeLz4 {
+    void operator()(LZ4F_dctx* c) const { LZ4F_freeDecompressionContext(c); }
+  };
+  mutable std::unique_ptr<LZ4F_dctx, FreeLz4> lz4_;  // decompress()'s, kept from chunk to chunk
 };
 
 std::map<std::string, std::string> Walker::parse_header(const std::vector<std::uint8_t>& h, const Region& r,
@@ -331,16 +335,21 @@ std::vector<std::uint8_t> Walker::decompress(const Region& file, const Chunk& c)
   std::size_t left = in.size();
   if (c.compression == "lz4") {
     // roslz4 writes the LZ4 frame format, which liblz4's frame decoder reads.
-    LZ4F_dctx* raw = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) throw std::bad_alloc();
-    const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> ctx(raw, LZ4F_freeDecompressionContext);
+    // One context for all chunks: a new one allocates its block buffers (1 MiB blocks in
+    // roslz4's frames) for every chunk, which cost more than the decompression itself.
+    if (!lz4_) {
+      LZ4F_dctx* raw = nullptr;
+      if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) throw std::bad_alloc();
+      lz4_.reset(raw);
+    }
+    LZ4F_resetDecompressionContext(lz4_.get());  // a damaged chunk before may have left it mid-frame
     const std::uint8_t* src = in.data();
     std::size_t more = 1;
     while (true) {
       std::uint8_t* dst = nullptr;
       std::size_t dst_size = 0, src_size = left;
       room(&dst, &dst_size);
-      more = LZ4F_decompress(ctx.get(), dst, &dst_size, src, &src_size, nullptr);
+      more = LZ4F_decompress(lz4_.get(), dst, &dst_size, src, &src_size, nullptr);
       if (LZ4F_isError(more)) {
         fail(file, c.pos, kind, std::string("its lz4 data is damaged (") + LZ4F_getErrorName(more) + ")");
       }

@@ -501,6 +501,10 @@ TEST_F(BagFileCheckTest, DISABLED_CostPerMegabyte) {
       for (const rosbag::MessageInstance& m : view) bytes += m.size();
       EXPECT_GT(bytes, 0u);
     });
+    const std::string small = valid_bag("small_" + c + ".bag", c);  // as the other tests' bags
+    const double small_mb = static_cast<double>(fs::file_size(small)) / 1e6;
+    const double small_check = best_ms([&] { EXPECT_EQ(damage(small), ""); });
+    std::printf("%-4s %7.3f MB: check %8.3f ms\n", c.c_str(), small_mb, small_check);
     std::printf("%-4s %7.1f MB: check %8.1f ms (%6.2f ms/MB); rosbag open %7.1f ms, open + read all %8.1f ms\n",
                 c.c_str(), mb, check, check / mb, open, read);
   }

@@ -39,14 +39,11 @@ if(YOLOTAG_ROS_FOUND)
   add_dependencies(fuzz_bag fuzz_bag_seeds)
 endif()
 get_property(fuzz_targets GLOBAL PROPERTY YOLOTAG_FUZZ_TARGETS)
-# Not in the short run: fuzz_bag finds, within seconds, a heap-buffer-overflow inside Debian's
-# librosbag (ros::Header::parse from Bag::readConnectionRecord, on a bag whose connection header
-# is damaged), i.e. a damaged bag can crash the bag source. Open (docs/reliability.md) until the
-# bag source checks the file's records before rosbag reads it; run it by hand with run_fuzz.sh.
-list(REMOVE_ITEM fuzz_targets bag)
 
 # The short run in CI: 10 s per target (the whole test about a minute; with the bebop protocol
-# targets' test, under two minutes). -rss_limit_mb and
+# targets' test, under two minutes). fuzz_bag gets few inputs in 10 s (a bag that passes the bag
+# source's file check costs about 1 s in rosbag::Bag's constructor; one the check refuses a few
+# ms): it replays its seeds and findings (tests/fuzz/corpus/bag/) and some hundred mutations. -rss_limit_mb and
 # -timeout make unbounded memory or a hang a failure. run_fuzz_long.sh is the >= 10 min run.
 add_test(NAME test_parser_fuzz_short
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 10 ${CMAKE_BINARY_DIR}/fuzz_parsers

@@ -238,9 +238,12 @@ TEST_F(BagFileCheckTest, ARecordFieldPastItsHeaderIsNamed) {
   put(b, chunk.pos + 4, 300, 4);
   const std::string bad = path("bad.bag");
   write_bytes(bad, b);
-  EXPECT_EQ(damage(bad), "bag " + bad + ": record at byte " + std::to_string(chunk.pos) +
-                             " (record): header field of 300 bytes runs past the header's end (" +
-                             std::to_string(chunk.header_len) + " bytes)");
+  const std::string want = "bag " + bad + ": record at byte " + std::to_string(chunk.pos) +
+                           " (record): header field of 300 bytes runs past the header's end (" +
+                           std::to_string(chunk.header_len) + " bytes)";
+  EXPECT_EQ(damage(bad), want);
+  const std::string e = config_error(bad);
+  EXPECT_NE(e.find(want), std::string::npos) << e;
 }
 
 TEST_F(BagFileCheckTest, AHeaderLengthPastTheFileEndIsNamed) {
@@ -267,9 +270,12 @@ TEST_F(BagFileCheckTest, ADataLengthPastTheFileEndIsNamed) {
   put(b, chunk.data_len_at(), b.size(), 4);
   const std::string bad = path("bad.bag");
   write_bytes(bad, b);
-  EXPECT_EQ(damage(bad), "bag " + bad + ": record at byte " + std::to_string(chunk.pos) + " (chunk): data of " +
-                             std::to_string(b.size()) + " bytes runs past the end of the file (" +
-                             std::to_string(b.size()) + " bytes)");
+  const std::string want = "bag " + bad + ": record at byte " + std::to_string(chunk.pos) + " (chunk): data of " +
+                           std::to_string(b.size()) + " bytes runs past the end of the file (" +
+                           std::to_string(b.size()) + " bytes)";
+  EXPECT_EQ(damage(bad), want);
+  const std::string e = config_error(bad);
+  EXPECT_NE(e.find(want), std::string::npos) << e;
 }
 
 TEST_F(BagFileCheckTest, AMessageDataLengthPastItsChunkIsNamed) {
@@ -325,8 +331,11 @@ TEST_F(BagFileCheckTest, AChunkInfoPointingIntoAChunkIsNamed) {
   put(b, info.value_at.at("chunk_pos"), chunk_pos + 20, 8);
   const std::string bad = path("bad.bag");
   write_bytes(bad, b);
-  EXPECT_EQ(damage(bad), "bag " + bad + ": record at byte " + std::to_string(info.pos) + " (chunk info): its chunk_pos " +
-                             std::to_string(chunk_pos + 20) + " is no chunk record's start");
+  const std::string want = "bag " + bad + ": record at byte " + std::to_string(info.pos) +
+                           " (chunk info): its chunk_pos " + std::to_string(chunk_pos + 20) + " is no chunk record's start";
+  EXPECT_EQ(damage(bad), want);
+  const std::string e = config_error(bad);
+  EXPECT_NE(e.find(want), std::string::npos) << e;
 }
 
 TEST_F(BagFileCheckTest, AnIndexEntryPointingBetweenMessagesIsNamed) {
@@ -398,6 +407,11 @@ TEST_F(BagFileCheckTest, AChunkSizeFieldThatDisagreesWithItsDataIsNamed) {
                                      " data decompresses to " + std::to_string(size) + " bytes, its 'size' field says " +
                                      std::to_string(size + 1))
         << c;
+    std::string error;
+    EXPECT_GT(replay(bad, &error), 0u) << c;
+    EXPECT_NE(error.find("at a damaged chunk (bag " + bad + ": record at byte " + std::to_string(chunk.pos) + " (chunk)"),
+              std::string::npos)
+        << error;
   }
 }
 

@@ -60,7 +60,11 @@ inline std::vector<yolotag::Detection> project(const yolotag::LandmarkMap& map, 
       cv::Point2d px;
       if (!cam.project(camera_from_world * corners[i], &px)) inside = false;
       if (px.x < 0 || px.y < 0 || px.x > cam.width() - 1 || px.y > cam.height() - 1) inside = false;
-      d.corners[i] = px + cv::Point2d(noise(rng), noise(rng));
+      // Two statements: the order of a call's arguments is unspecified (GCC draws y first,
+      // clang x), and the noise must be the same whichever compiler built the test.
+      const double dx = noise(rng);
+      const double dy = noise(rng);
+      d.corners[i] = px + cv::Point2d(dx, dy);
     }
     if (inside) out.push_back(d);
   }

@@ -16,5 +16,6 @@ yolotag_target_defaults(kalman_tune)
 
 if(YOLOTAG_BUILD_TESTS)
   # Three short closed-loop flights (~22 s of CPU); generous for a loaded machine.
-  set_tests_properties(test_kalman_closed_loop PROPERTIES TIMEOUT 300)
+  math(EXPR _timeout "300 * ${YOLOTAG_TEST_TIMEOUT_SCALE}")
+  set_tests_properties(test_kalman_closed_loop PROPERTIES TIMEOUT ${_timeout})
 endif()

@@ -39,5 +39,6 @@ endif()
 
 if(YOLOTAG_BUILD_TESTS)
   # Three short closed-loop flights (~13 s of CPU on 2 cores); generous for a loaded machine.
-  set_tests_properties(test_controller_closed_loop_flight PROPERTIES TIMEOUT 300)
+  math(EXPR _timeout "300 * ${YOLOTAG_TEST_TIMEOUT_SCALE}")
+  set_tests_properties(test_controller_closed_loop_flight PROPERTIES TIMEOUT ${_timeout})
 endif()

@@ -27,7 +27,10 @@ BebopLink::BebopLink(LinkOptions options) : o_(std::move(options)) {
   video_->set_receive_buffer(4 << 20);  // an IDR is a burst of ~50 packets
   rtcp_ = std::make_unique<net::UdpSocket>(local, o_.control_port);
   // An SSRC of our own for the receiver reports (RFC 3550: random, per participant).
-  own_ssrc_ = static_cast<std::uint32_t>(std::chrono::steady_clock::now().time_since_epoch().count() * 2654435761u);
+  // (In unsigned 64 bits: the clock's signed count times the constant overflows a long, and a
+  // signed overflow is undefined.)
+  own_ssrc_ = static_cast<std::uint32_t>(
+      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) * 2654435761u);
   decoder_ = std::make_unique<codec::H264Decoder>(1);
   depack_ = std::make_unique<proto::RtpDepacketizer>(o_.reorder_window);
 }

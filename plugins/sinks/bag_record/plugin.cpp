@@ -164,8 +164,12 @@ class BagRecordSink : public Sink {
   sensor_msgs::CameraInfo camera_info_;
   // rosbag::Bag's destructor closes the bag and throws when that fails (a full disk): an
   // exception from a destructor ends the process. After a failed write or close the bag is
-  // therefore abandoned, never destroyed (its memory and descriptor go with the process).
-  void abandon() { (void)bag_.release(); }
+  // therefore abandoned, never destroyed: kept, still reachable, in a list that lives as long as
+  // the process (its memory and descriptor go with the process; one bag per failed sink).
+  void abandon() {
+    static auto* const abandoned = new std::vector<std::unique_ptr<rosbag::Bag>>();
+    if (bag_) abandoned->push_back(std::move(bag_));
+  }
   void abandon_if_unclosable() {
     if (!bag_ || !bag_->isOpen()) return;
     try {

@@ -142,7 +142,7 @@ TEST(PluginLoader, BrokenLibrariesDoNotHideGoodOnesAndAreNamedOnLookup) {
   }
 }
 
-TEST(PluginLoader, AStageKeepsItsLibraryLoaded) {
+TEST(PluginLoader, AStageKeepsItsLibraryLoadedAndTheLibraryStaysAfterIt) {
   // A private copy: other tests of this process keep the original loaded.
   const fs::path dir = test::fresh_dir("lifetime");
   std::filesystem::copy_file(std::string(TEST_PLUGIN_DIR) + "/test_null_sink.so", dir / "lifetime_copy.so");
@@ -160,7 +160,10 @@ TEST(PluginLoader, AStageKeepsItsLibraryLoaded) {
                   StageContext());
   sink->write(FrameResult());  // runs code from the library
   sink.reset();
-  EXPECT_EQ(dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD), nullptr) << "library still loaded after its last object";
+  // Opened RTLD_NODELETE: a plugin library, once loaded, stays for the life of the process.
+  void* after = dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  EXPECT_NE(after, nullptr) << "library unloaded after its last object";
+  if (after != nullptr) dlclose(after);
 }
 
 TEST(PluginLoader, SearchPathOrder) {

@@ -103,14 +103,18 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(StageFailure, ALiveSourceBlockedInNextIsWokenWhenASinkFails) {
   const fs::path dir = test::fresh_dir("stage_failure_live");
   // After 60 frames the live source blocks until interrupt(): only the runtime can wake it.
+  // The sink is slower than the source, so the live queue drops frames (keeps the newest), as
+  // it may under a sanitizer on a loaded machine: an earlier frame may never reach the sink, but
+  // the last one (59) always does, so the sink fails there.
   const std::string yaml = "source: {plugin: test_source, count: 60, live: true, sleep_ms: 1, block_at_end: true}\n"
                            "sinks: [{plugin: csv, path: " + (dir / "p.csv").string() + "},"
-                           " {plugin: test_null_sink, fail_at: 10}]\n";
+                           " {plugin: test_null_sink, fail_at: 59, sleep_ms: 3}]\n";
   const PipelineConfig pipeline = config(yaml);
   const auto t0 = Clock::now();
   const RunStats stats = run_pipeline(pipeline, RunOptions{});
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.5);
   EXPECT_EQ(stats.error.rfind("sinks.1 (test_null_sink): ", 0), 0u) << stats.error;
+  EXPECT_GT(stats.dropped, 0u) << "the case under test: frames dropped before the failing one";
 }
 
 TEST(StageFailure, ACsvSinkOnAFullDiskEndsTheRunAndSaysWhichSinkAndFile) {

@@ -22,21 +22,33 @@ Detection detection_of(int id, const std::array<cv::Point2d, 4>& corners) {
   return d;
 }
 
+// A marker predicted at the border can be whole in the image only when no predicted corner lies
+// further outside it than the prediction's uncertainty.
+bool could_be_whole(const PredictedMarker& m, int width, int height) {
+  for (const cv::Point2d& c : m.corners) {
+    const double outside = std::max({-c.x, -c.y, c.x - (width - 1), c.y - (height - 1)});
+    if (outside > m.radius_px) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 RegionResult RegionTracker::confirm(const cv::Mat& grey, const MarkerPrediction& prediction) const {
   CV_Assert(grey.type() == CV_8UC1);
   RegionResult out;
   for (const PredictedMarker& m : prediction.markers) {
-    // A marker at the border is cut by it: no code reads there, and the whole-frame path drops
-    // such markers too (edge_margin_px); its entering the view is the schedule's business.
-    if (!m.in_view) continue;
+    // A marker predicted at the border (entering or leaving the view) may be cut by it: the
+    // code is not read through its predicted corners, but libapriltag in its clipped region
+    // finds it where it is whole after all, as the whole-frame path's decode does. Not finding
+    // it there is no miss: its entering the view is the schedule's business.
+    if (!m.in_view && !could_be_whole(m, grey.cols, grey.rows)) continue;
     bool confirmed = false, disagreed = false;
     // 1. The code read through the predicted corners, refined on the edges: finds the marker
     //    cheaply while the prediction is within the refinement's reach. Its corners are then
     //    libapriltag's in a tight crop around it (the crop the whole-frame path decodes too, so
     //    the corners are the same); where libapriltag decodes nothing there, the refined ones.
-    if (reader_ != nullptr) {
+    if (reader_ != nullptr && m.in_view) {
       std::array<cv::Point2d, 4> c = m.corners;
       if (options_.refine) refine_corners(grey, &c);
       const apriltag::CodeReading r = reader_->read(grey, c);
@@ -77,7 +89,7 @@ RegionResult RegionTracker::confirm(const cv::Mat& grey, const MarkerPrediction&
       }
     }
     if (disagreed) ++out.dropped;
-    if (!confirmed) out.missed.push_back(m.id);
+    if (!confirmed && m.in_view) out.missed.push_back(m.id);
   }
   return out;
 }

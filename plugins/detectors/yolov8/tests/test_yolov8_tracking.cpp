@@ -219,6 +219,30 @@ TEST(Yolov8Tracking, AMarkerEnteringTheViewIsFound) {
   EXPECT_EQ(count_in(log, R"((\d+) a marker entering)"), 1) << log;
 }
 
+// A marker whose predicted corner lies within the prediction's border band (in_view false: it
+// may be entering or leaving) but which is whole in the image: the full-frame search decodes
+// it, so tracking must too, in its clipped region, without running the network for it.
+TEST(Yolov8Tracking, AMarkerPredictedAtTheBorderButWholeIsFoundInItsRegion) {
+  const Lab& l = lab();
+  PluginHarness h(kTrack, PluginKind::kDetector, l.options());
+  // Marker 5's right edge (x = 3.275 m) 1.5 px inside the image's last column, 1.5 m away.
+  const double x = 3.275 - (bebop().width() - 2.5 - 427.331854) * 1.5 / 537.292878;
+  const Frame f = l.frame(x, 0.0);
+  const MarkerPrediction p = l.predict(x, 0.0, 0.0);
+  ASSERT_NE(p.find(5), nullptr);
+  ASSERT_FALSE(p.find(5)->in_view) << "the case under test: predicted at the border";
+  const auto full = by_id(h.detect(f));
+  ASSERT_EQ(full.count(5), 1u) << "the whole-frame search does not find the marker at the border";
+  (void)tracked(h, f, MarkerPrediction{});  // start: the whole frame
+  const auto in_regions = by_id(tracked(h, f, p));
+  ASSERT_EQ(in_regions.count(5), 1u) << "the border marker was not searched in its region";
+  EXPECT_LT(corner_distance(in_regions.at(5), full.at(5).corners), 0.5);
+  EXPECT_EQ(in_regions.size(), full.size());
+  const std::string log = close_log(h);
+  EXPECT_EQ(count_in(log, R"(tracking: (\d+) frames decoded in the predicted regions only)"), 1) << log;
+  EXPECT_EQ(count_in(log, R"(the network on (\d+) frames)"), 1) << log;
+}
+
 TEST(Yolov8Tracking, TheNetworkRunsEveryFullEveryFrames) {
   yolov8::TrackSchedule s(3);
   MarkerPrediction p;

@@ -8,7 +8,10 @@ camera:
 map: config/lab_wall_map.yaml
 source:   {plugin: bebop, address: 192.168.42.1, discovery_port: 44444, d2c_port: 43210, stream_port: 55004,
            control_port: 55005, timeout_ms: 1500, color: true}
-detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_n.onnx, threads: 2}
+# Map-guided tracking (docs/tracking.md): the network on the whole frame every 10th frame and
+# where the prediction is not enough, the predicted markers decoded in their regions between;
+# on the paper preset 3.3-4.5x the FPS of the full-frame search at the same poses (docs/model.md).
+detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_n.onnx, threads: 2, track: true, full_every: 10}
 solver:   {plugin: epnp}
 # sample_hz: the stream's 30 fps. Estimated from the first frames' timestamps instead, a busy host
 # that drops frames at the start (live: newest frame wins) can make the cutoff exceed Nyquist.

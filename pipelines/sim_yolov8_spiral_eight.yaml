@@ -9,7 +9,10 @@ camera:
   mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
 map: config/lab_wall_map.yaml
 source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0}
-detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_n.onnx, threads: 2}
+# Map-guided tracking (docs/tracking.md): the network on the whole frame every 10th frame and
+# where the prediction is not enough, the predicted markers decoded in their regions between;
+# on the paper preset 3.3-4.5x the FPS of the full-frame search at the same poses (docs/model.md).
+detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_n.onnx, threads: 2, track: true, full_every: 10}
 solver:   {plugin: epnp}
 filter:   {plugin: butterworth, order: 2, cutoff_hz: 2.0}
 sinks:

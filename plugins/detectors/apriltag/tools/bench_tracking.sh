@@ -29,4 +29,4 @@ results=${RESULTS:-$OUT/tracking_results.jsonl}
 bench_replay "$OUT" "$BIN" "$REPEAT" "$results" "${pipes[@]}"
 
 /usr/bin/python3 cli/bench/tracking_table.py "$results"
-/usr/bin/python3 plugins/detectors/apriltag/tools/plot_tracking_bench.py "$results" "${FIGURE:-$OUT/tracking_bench.png}"
+/usr/bin/python3 cli/bench/plot_tracking_bench.py "$results" "${FIGURE:-$OUT/tracking_bench.png}"

@@ -8,7 +8,8 @@
 #      apriltag_d1 (full frame, decimate 1: the anchor), apriltag_track (track: true),
 #      yolov8 (the network on every frame), yolov8_track (track: true, full_every 10);
 #   3. the table (cli/bench/tracking_table.py): median FPS, CPU ms per frame (whole process) and
-#      of the detector's thread, ratios to the anchor, detections, recall, valid poses, ATE.
+#      of the detector's thread, ratios to the anchor, detections, recall, valid poses, ATE; and
+#      its figure (cli/bench/plot_tracking_bench.py; FIGURE, default OUT_DIR/yolov8_tracking_bench.png).
 #
 #   plugins/detectors/yolov8/tools/bench_tracking.sh [OUT_DIR] [REPEAT]   (default out/bench_pipelines 3)
 #
@@ -26,3 +27,4 @@ bench_record "$OUT" "$BIN"
 results=${RESULTS:-$OUT/yolov8_tracking_results.jsonl}
 bench_replay "$OUT" "$BIN" "$REPEAT" "$results" "${pipes[@]}"
 /usr/bin/python3 cli/bench/tracking_table.py "$results"
+/usr/bin/python3 cli/bench/plot_tracking_bench.py "$results" "${FIGURE:-$OUT/yolov8_tracking_bench.png}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The figure of bench_tracking.sh: per flight, each pipeline's CPU time per frame (whole
+"""The figure of both bench_tracking.sh (apriltag's variants; yolov8 against apriltag): per flight, each pipeline's CPU time per frame (whole
 process, median over the repeats) and its detections as ratios to the full-frame decimate-1
 anchor's, and its ATE. Wall-clock FPS is left to the table: on a shared machine it follows the
 load of the moment more than the pipeline.
@@ -17,10 +17,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 rows = [json.loads(l) for l in open(sys.argv[1])]
 keys = sorted({(r["preset"], r["trajectory"]) for r in rows}, key=lambda k: (k[0] != "paper", k[1]))
-pipes = [p for p in ["apriltag_d1", "apriltag_d2", "apriltag_track", "apriltag_track_nomiss"]
+pipes = [p for p in ["apriltag_d1", "apriltag_d2", "apriltag_track", "apriltag_track_nomiss", "yolov8", "yolov8_track"]
          if any(r["pipeline"] == p for r in rows)]
-labels = {"apriltag_d1": "full frame, decimate 1 (anchor)", "apriltag_d2": "full frame, decimate 2",
-          "apriltag_track": "tracking", "apriltag_track_nomiss": "tracking, no whole frame after a miss"}
+labels = {"apriltag_d1": "apriltag, full frame, decimate 1 (anchor)", "apriltag_d2": "apriltag, full frame, decimate 2",
+          "apriltag_track": "apriltag, tracking", "apriltag_track_nomiss": "apriltag, tracking, no whole frame after a miss",
+          "yolov8": "yolov8, full frame", "yolov8_track": "yolov8, tracking"}
 
 
 def med(k, p, field):
@@ -47,7 +48,8 @@ for ax, title in zip(axes, ["anchor's CPU ms per frame / CPU ms per frame", "det
     ax.grid(axis="y", alpha=0.3)
 axes[0].axhline(1.0, color="k", lw=0.8)
 axes[1].axhline(1.0, color="k", lw=0.8)
-axes[1].set_ylim(0.9, 1.05)
+# The ratios are close to 1 unless a detector finds what the anchor cannot (yolov8, hard preset).
+axes[1].set_ylim(0.9, max(1.05, 1.1 * axes[1].get_ylim()[1]))
 axes[2].set_ylim(0, 1.6 * axes[2].get_ylim()[1])  # room for the legend above the bars
 axes[2].legend(fontsize=8, loc="upper left")
 fig.suptitle("Map-guided tracking against the full-frame search (whole pipeline, same recorded frames)")

@@ -26,6 +26,7 @@ add_library(yolotag SHARED
   src/make_stage.cpp
   src/runner.cpp
   src/testkit.cpp
+  src/testkit_run.cpp
 )
 add_library(yolotag::sdk ALIAS yolotag)
 target_include_directories(yolotag PUBLIC

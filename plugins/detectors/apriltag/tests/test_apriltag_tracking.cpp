@@ -22,6 +22,7 @@
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/runner.hpp"
 #include "yolotag/testkit.hpp"
+#include "yolotag/testkit_run.hpp"
 
 using namespace yolotag;
 using yolotag::testkit::HarnessOptions;
@@ -189,39 +190,18 @@ FlightResult fly(bool track, const std::string& name) {
       "sinks: [{plugin: csv, path: " + out.string() + "}]\n";
   const PipelineConfig config =
       load_pipeline_text(yaml, "tracking.yaml", std::filesystem::path(YOLOTAG_SOURCE_DIR) / "pipelines", {}, registry);
-  std::ostringstream log;
-  std::streambuf* saved = std::cerr.rdbuf(log.rdbuf());
-  RunStats stats;
-  try {
-    stats = run_pipeline(config, RunOptions{});
-  } catch (...) {
-    std::cerr.rdbuf(saved);
-    throw;
-  }
-  std::cerr.rdbuf(saved);
-  EXPECT_EQ(stats.error, "");
+  const testkit::CapturedRun run = testkit::run_capturing_log(config);
+  EXPECT_EQ(run.stats.error, "");
   FlightResult r;
-  r.detector_log = log.str();
+  r.detector_log = run.log;
   std::ifstream in(out);
   std::stringstream all;
   all << in.rdbuf();
   r.csv = all.str();
-  // frame,t,valid,x,y,z,yaw,qw,qx,qy,qz,markers,reproj_px,gt_x,gt_y,gt_z,gt_yaw
-  std::istringstream rows(r.csv);
-  std::string line;
-  std::getline(rows, line);
-  double sum2 = 0;
-  while (std::getline(rows, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
-    if (f.size() < 17) continue;
-    ++r.frames;
-    if (f[2] != "1") continue;
-    ++r.valid;
-    for (int k = 0; k < 3; ++k) sum2 += std::pow(std::stod(f[3 + k]) - std::stod(f[13 + k]), 2);
-  }
-  r.ate_m = r.valid > 0 ? std::sqrt(sum2 / r.valid) : 1e9;
+  const std::vector<testkit::PoseCsvRow> rows = testkit::read_pose_csv(out);
+  r.frames = int(rows.size());
+  for (const auto& row : rows) r.valid += row.valid ? 1 : 0;
+  r.ate_m = testkit::position_rmse(rows).value_or(1e9);
   return r;
 }
 

@@ -22,6 +22,7 @@
 #include "yolotag/plugin_registry.hpp"
 #include "yolotag/runner.hpp"
 #include "yolotag/testkit.hpp"
+#include "yolotag/testkit_run.hpp"
 
 using namespace yolotag;
 using yolotag::testkit::HarnessOptions;
@@ -292,7 +293,7 @@ TEST(Yolov8Tracking, TrackNeedsTheCameraAndTheMap) {
 namespace {
 
 struct FlightResult {
-  std::vector<std::vector<double>> rows;  // valid, x, y, z, gt_x, gt_y, gt_z per frame
+  std::vector<testkit::PoseCsvRow> rows;
   double ate_m = 0;
   int valid = 0;
   std::string detector_log;
@@ -316,38 +317,13 @@ FlightResult fly(bool track) {
       "filter: {plugin: kalman}\n"
       "sinks: [{plugin: csv, path: " + out.string() + "}]\n";
   const PipelineConfig config = load_pipeline_text(yaml, "tracking.yaml", kSource + "/pipelines", {}, registry);
-  std::ostringstream log;
-  std::streambuf* saved = std::cerr.rdbuf(log.rdbuf());
-  RunStats stats;
-  try {
-    stats = run_pipeline(config, RunOptions{});
-  } catch (...) {
-    std::cerr.rdbuf(saved);
-    throw;
-  }
-  std::cerr.rdbuf(saved);
-  EXPECT_EQ(stats.error, "");
+  const testkit::CapturedRun run = testkit::run_capturing_log(config);
+  EXPECT_EQ(run.stats.error, "");
   FlightResult r;
-  r.detector_log = log.str();
-  // frame,t,valid,x,y,z,yaw,qw,qx,qy,qz,markers,reproj_px,gt_x,gt_y,gt_z,gt_yaw
-  std::ifstream in(out);
-  std::string line;
-  std::getline(in, line);
-  double sum2 = 0;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
-    if (f.size() < 17) continue;
-    const bool valid = f[2] == "1";
-    std::vector<double> row{valid ? 1.0 : 0.0};
-    for (int k : {3, 4, 5, 13, 14, 15}) row.push_back(valid || k >= 13 ? std::stod(f[k]) : 0.0);
-    r.rows.push_back(row);
-    if (!valid) continue;
-    ++r.valid;
-    for (int k = 0; k < 3; ++k) sum2 += std::pow(row[1 + k] - row[4 + k], 2);
-  }
-  r.ate_m = r.valid > 0 ? std::sqrt(sum2 / r.valid) : 1e9;
+  r.detector_log = run.log;
+  r.rows = testkit::read_pose_csv(out);
+  for (const auto& row : r.rows) r.valid += row.valid ? 1 : 0;
+  r.ate_m = testkit::position_rmse(r.rows).value_or(1e9);
   return r;
 }
 
@@ -370,10 +346,9 @@ TEST(Yolov8Tracking, ATrackedFlightGivesTheFullFrameSearchsPoses) {
   int both = 0;
   double sum2 = 0;
   for (std::size_t i = 0; i < 90; ++i) {
-    if (full.rows[i][0] == 0 || track.rows[i][0] == 0) continue;
+    if (!full.rows[i].valid || !track.rows[i].valid) continue;
     ++both;
-    const double d = std::hypot(full.rows[i][1] - track.rows[i][1], full.rows[i][2] - track.rows[i][2],
-                                full.rows[i][3] - track.rows[i][3]);
+    const double d = (full.rows[i].position - track.rows[i].position).norm();
     EXPECT_LT(d, 0.02) << "frame " << i;
     sum2 += d * d;
   }

@@ -80,8 +80,17 @@ std::vector<PoseCsvRow> read_pose_csv(const std::filesystem::path& path) {
     r.frame = static_cast<std::uint64_t>(number("frame"));
     r.t = number("t");
     r.valid = at("valid") == "1";
-    if (r.valid) r.position = Eigen::Vector3d(number("x"), number("y"), number("z"));
-    if (has_gt && !at("gt_x").empty()) r.gt_position = Eigen::Vector3d(number("gt_x"), number("gt_y"), number("gt_z"));
+    // One column after the other (arguments of one call are read in no fixed order), so that
+    // an error names the first bad column.
+    const auto vector_of = [&](const char* x, const char* y, const char* z) {
+      Eigen::Vector3d v;
+      v.x() = number(x);
+      v.y() = number(y);
+      v.z() = number(z);
+      return v;
+    };
+    if (r.valid) r.position = vector_of("x", "y", "z");
+    if (has_gt && !at("gt_x").empty()) r.gt_position = vector_of("gt_x", "gt_y", "gt_z");
     rows.push_back(r);
   }
   return rows;

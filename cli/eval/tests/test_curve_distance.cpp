@@ -138,6 +138,14 @@ TEST(Frechet, PrunedEqualsPlainEqualsFullTable) {
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> len(1, 60);
   std::uniform_real_distribution<double> u(-1, 1);
+  // Drawn one by one, the last component first: the order gcc gave these draws when they were
+  // one call's arguments (an order C++ leaves open), so that clang draws the same points.
+  const auto draw = [&](bool third) {
+    const double z = third ? u(rng) : 0.0;
+    const double y = u(rng);
+    const double x = u(rng);
+    return Eigen::Vector3d(x, y, z);
+  };
   for (int trial = 0; trial < 300; ++trial) {
     Points a, b;
     const int n = len(rng), m = len(rng);
@@ -145,9 +153,9 @@ TEST(Frechet, PrunedEqualsPlainEqualsFullTable) {
     const bool close = trial % 2 == 0;
     Eigen::Vector3d w = Eigen::Vector3d::Zero();
     for (int i = 0; i < std::max(n, m); ++i) {
-      w += Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3;
-      if (i < n) a.push_back(close ? w + Eigen::Vector3d(u(rng), u(rng), 0) * 0.05 : Eigen::Vector3d(u(rng), u(rng), u(rng)));
-      if (i < m) b.push_back(close ? w : Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      w += draw(true) * 0.3;
+      if (i < n) a.push_back(close ? Eigen::Vector3d(w + draw(false) * 0.05) : draw(true));
+      if (i < m) b.push_back(close ? w : draw(true));
     }
     const double ref = frechet_full_table(a, b);
     ASSERT_NEAR(discrete_frechet(a, b), ref, 1e-12) << "trial " << trial;

@@ -52,7 +52,12 @@ TEST(Yolov8Refine, RecoversTheEdgesOfATiltedSquareToATenthOfAPixel) {
                                   s * (dirs[k].x * std::sin(a) + dirs[k].y * std::cos(a)));
     const cv::Mat img = draw_square(truth, cv::Size(170, 130));
     std::array<cv::Point2d, 4> guess = truth;
-    for (auto& p : guess) p += cv::Point2d(jitter(rng), jitter(rng));
+    for (auto& p : guess) {
+      // y first: the order gcc gave the two draws as one call's arguments (C++ leaves it open).
+      const double dy = jitter(rng);
+      const double dx = jitter(rng);
+      p += cv::Point2d(dx, dy);
+    }
     ASSERT_GT(mean_corner_error(guess, truth), 0.5);
     ASSERT_TRUE(yv::refine_corners(img, &guess)) << trial;
     EXPECT_LT(mean_corner_error(guess, truth), 0.1) << trial;

@@ -57,7 +57,10 @@ std::vector<PoseEstimate> flight(int n, bool outliers, std::vector<double>* trut
     const double t = i / 30.0;
     double z = 1.0 + 0.1 * std::sin(t);
     if (truth_z) truth_z->push_back(z);
-    auto p = pose(t, 0.4 * t + 0.003 * g(rng), 0.003 * g(rng), z + 0.01 * g(rng), 0.002 * g(rng));
+    // Last argument's noise first: the order gcc gave the draws as one call's arguments (C++
+    // leaves it open), so that clang draws the same.
+    const double n_yaw = g(rng), n_z = g(rng), n_y = g(rng), n_x = g(rng);
+    auto p = pose(t, 0.4 * t + 0.003 * n_x, 0.003 * n_y, z + 0.01 * n_z, 0.002 * n_yaw);
     if (outliers && i > 40 && i % 50 == 0) {
       auto tr = p.world_from_body.translation();
       tr.z() += 0.2;
@@ -239,7 +242,9 @@ std::vector<PoseEstimate> sine_flight(int n, double sigma, double a = kA, double
   std::vector<PoseEstimate> in;
   for (int i = 0; i < n; ++i) {
     const double t = i / 30.0;
-    auto p = pose(t, truth_x(t, a, w) + sigma * g(rng), 2.0 + sigma * g(rng), 1.0 + sigma * g(rng), 0.0);
+    // z's noise first: the order gcc gave the draws as one call's arguments (see above).
+    const double n_z = g(rng), n_y = g(rng), n_x = g(rng);
+    auto p = pose(t, truth_x(t, a, w) + sigma * n_x, 2.0 + sigma * n_y, 1.0 + sigma * n_z, 0.0);
     p.covariance = cov(sigma, sigma, 0.002);
     in.push_back(p);
   }

@@ -187,7 +187,9 @@ TEST(KalmanInputs, VelocityMeasurementReducesTheVelocityError) {
       const Eigen::Vector3d truth(f.x[i](1), f.x[i](3), f.x[i](5));
       if (with_velocity && i % 6 == 0) {
         m.has_velocity = true;
-        m.velocity = truth + 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+        // z first: the order gcc gave the draws as one call's arguments (C++ leaves it open).
+        const double vz = g(rng), vy = g(rng), vx = g(rng);
+        m.velocity = truth + 0.03 * Eigen::Vector3d(vx, vy, vz);
         m.velocity_r = Eigen::Matrix3d::Identity() * 0.03 * 0.03;
       }
       const Step& s = k.push(m);

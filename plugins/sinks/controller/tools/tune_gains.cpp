@@ -56,7 +56,10 @@ Result fly(const yc::ControllerSettings& base, bool rect, int latency_frames, do
   for (int k = 0; k < static_cast<int>(90 * fps); ++k) {
     const double t = k * dt;
     Eigen::Isometry3d pose = drone.state().world_from_body();
-    pose.translation() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    // z first: the order gcc gave the draws as one call's arguments (C++ leaves it open), so the
+    // documented tuning reproduces with either compiler.
+    const double nz = noise(rng), ny = noise(rng), nx = noise(rng);
+    pose.translation() += Eigen::Vector3d(nx, ny, nz);
     const yc::ControllerOutput out = controller.on_frame(t, pose);
     if (out.step.following) flown.push_back(drone.state().position);
     if (out.step.phase == yc::Phase::kFlying) {

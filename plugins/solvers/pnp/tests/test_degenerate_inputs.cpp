@@ -26,7 +26,10 @@ namespace {
 // from a pose in the room so that ids and the other markers are plausible.
 std::vector<Detection> degenerate(int kind, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const Eigen::Isometry3d truth = scene::body(1.5 + 3 * u(rng), 2.0 + 2.5 * u(rng), 0.8 + 0.4 * u(rng), 75 + 30 * u(rng));
+  // The last argument's draw first: the order gcc gave the draws as one call's arguments (C++
+  // leaves it open), so that clang draws the same cases.
+  const double yaw = u(rng), z = u(rng), y = u(rng), x = u(rng);
+  const Eigen::Isometry3d truth = scene::body(1.5 + 3 * x, 2.0 + 2.5 * y, 0.8 + 0.4 * z, 75 + 30 * yaw);
   std::vector<Detection> d = scene::project(*scene::wall(), *scene::camera(), truth, scene::mount(), 0.0, rng);
   if (d.empty()) return d;
   Detection& m = d[static_cast<std::size_t>(rng() % d.size())];
@@ -56,7 +59,10 @@ std::vector<Detection> degenerate(int kind, std::mt19937& rng) {
         for (auto& c : det.corners) c = det.corners[0] + (c - det.corners[0]) * 1e-12;
       break;
     case 7:  // random corners anywhere, even far outside the image
-      for (auto& c : m.corners) c = cv::Point2d(-1e4 + 2e4 * u(rng), -1e4 + 2e4 * u(rng));
+      for (auto& c : m.corners) {
+        const double y = u(rng), x = u(rng);  // y first, as above
+        c = cv::Point2d(-1e4 + 2e4 * x, -1e4 + 2e4 * y);
+      }
       break;
     case 8:  // every detection the same corners (one marker claimed by every id)
       for (auto& det : d) det.corners = m.corners;

@@ -18,6 +18,9 @@
 #       bag's ground truth, and the tracking counts a detector printed at close. BENCH_END
 #       (seconds, default: the whole bag): replay only the bag's first BENCH_END seconds
 #       (recall then counts the true markers of those frames only).
+#   bench_tracking OUT BIN REPEAT RESULTS FIGURE PIPE...
+#       both tracking benchmarks' whole run: bench_record, bench_replay, then the table
+#       (cli/bench/tracking_table.py) and the figure (cli/bench/plot_tracking_bench.py, FIGURE).
 BENCH_FLIGHTS=(paper:spiral_eight:30001 paper:rect_eight:30002 hard:spiral_eight:30003 hard:rect_eight:30004)
 
 bench_record() {
@@ -87,4 +90,13 @@ PY
       done
     done
   done
+}
+
+bench_tracking() {
+  local out=$1 bin=$2 repeat=$3 results=$4 figure=$5
+  shift 5
+  bench_record "$out" "$bin"
+  bench_replay "$out" "$bin" "$repeat" "$results" "$@"
+  /usr/bin/python3 cli/bench/tracking_table.py "$results"
+  /usr/bin/python3 cli/bench/plot_tracking_bench.py "$results" "$figure"
 }

@@ -18,13 +18,8 @@
 # OUT_DIR/yolov8_tracking_results.jsonl, overwritten).
 set -euo pipefail
 cd "$(dirname "$0")/../../../.."
-OUT=${1:-out/bench_pipelines}
-REPEAT=${2:-3}
-BIN=${YOLOTAG_BIN:-build/bin}
+out=${1:-out/bench_pipelines}
 read -r -a pipes <<<"${PIPES:-apriltag_d1 apriltag_track yolov8 yolov8_track}"
 source cli/bench/replay_loop.sh
-bench_record "$OUT" "$BIN"
-results=${RESULTS:-$OUT/yolov8_tracking_results.jsonl}
-bench_replay "$OUT" "$BIN" "$REPEAT" "$results" "${pipes[@]}"
-/usr/bin/python3 cli/bench/tracking_table.py "$results"
-/usr/bin/python3 cli/bench/plot_tracking_bench.py "$results" "${FIGURE:-$OUT/yolov8_tracking_bench.png}"
+bench_tracking "$out" "${YOLOTAG_BIN:-build/bin}" "${2:-3}" "${RESULTS:-$out/yolov8_tracking_results.jsonl}" \
+  "${FIGURE:-$out/yolov8_tracking_bench.png}" "${pipes[@]}"

@@ -156,7 +156,7 @@ TEST(PluginLoader, AStageKeepsItsLibraryLoadedAndTheLibraryStaysAfterIt) {
   ASSERT_NE(still, nullptr) << "library unloaded while its object lives";
   dlclose(still);
   sink->configure(Params({{"fail_at", ParamValue(std::int64_t(-1))}, {"fail_with", ParamValue(std::string("stage_error"))},
-                         {"sleep_ms", ParamValue(0.0)}}),
+                         {"sleep_ms", ParamValue(0.0)}, {"say_at_close", ParamValue(std::string())}}),
                   StageContext());
   sink->write(FrameResult());  // runs code from the library
   sink.reset();

@@ -1,8 +1,6 @@
 // The test kit as a plugin author uses it.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "test_util.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/testkit.hpp"
@@ -39,7 +37,7 @@ TEST(Testkit, ValidatesTheSnippetLikeAPipelineStage) {
   EXPECT_THROW(testkit::PluginHarness("plugin: test_source", PluginKind::kSink, options), ConfigError);
 }
 
-TEST(Testkit, RunsAPipelineWithWhatItsStagesPrintAndReadsItsPosesBack) {
+TEST(Testkit, RunsAPipelineWithWhatItsStagesPrint) {
   const auto dir = test::fresh_dir("testkit_run");
   const std::string csv = (dir / "p.csv").string();
   const PipelineConfig config = load_pipeline_text(
@@ -53,44 +51,5 @@ TEST(Testkit, RunsAPipelineWithWhatItsStagesPrintAndReadsItsPosesBack) {
   EXPECT_EQ(run.stats.error, "");
   EXPECT_EQ(run.stats.frames, 6u);
   EXPECT_NE(run.log.find("closing the null sink\n"), std::string::npos) << run.log;
-  const auto rows = testkit::read_pose_csv(csv);
-  ASSERT_EQ(rows.size(), 6u);
-  int valid = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    EXPECT_EQ(rows[i].frame, i);
-    EXPECT_NEAR(rows[i].t, 0.1 * double(i), 1e-9);
-    ASSERT_TRUE(rows[i].gt_position.has_value()) << i;
-    EXPECT_NEAR(rows[i].gt_position->x(), 0.01 * double(i), 1e-6) << "the test source's ground truth";
-    valid += rows[i].valid ? 1 : 0;
-  }
-  EXPECT_EQ(valid, int(run.stats.valid_poses));
-  EXPECT_LT(valid, 6) << "invalid_every: 3 leaves frames without a pose";
-}
-
-TEST(Testkit, PositionRmseCountsValidRowsWithGroundTruthOnly) {
-  std::vector<testkit::PoseCsvRow> rows(4);
-  rows[0].valid = true, rows[0].position = {1, 0, 0}, rows[0].gt_position = Eigen::Vector3d::Zero();
-  rows[1].valid = true, rows[1].position = {0, 2, 0}, rows[1].gt_position = Eigen::Vector3d::Zero();
-  rows[2].valid = false, rows[2].gt_position = Eigen::Vector3d(5, 5, 5);  // no pose: not scored
-  rows[3].valid = true, rows[3].position = {9, 9, 9};                     // no truth: not scored
-  ASSERT_TRUE(testkit::position_rmse(rows).has_value());
-  EXPECT_DOUBLE_EQ(*testkit::position_rmse(rows), std::sqrt((1.0 + 4.0) / 2.0));
-  EXPECT_FALSE(testkit::position_rmse({rows[2], rows[3]}).has_value());
-}
-
-TEST(Testkit, APoseFileItCannotReadIsNamedWithItsLine) {
-  const auto dir = test::fresh_dir("testkit_bad_pose_csv");
-  const auto expect_error = [&](const std::string& text, const std::string& message) {
-    test::write_file(dir / "p.csv", text);
-    try {
-      testkit::read_pose_csv(dir / "p.csv");
-      ADD_FAILURE() << "accepted: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find((dir / "p.csv").string() + message), std::string::npos) << e.what();
-    }
-  };
-  expect_error("frame,t,x,y,z\n0,0,1,2,3\n", ":1: no column 'valid'");
-  expect_error("frame,t,valid,x,y,z\n0,0,1,1,2,3\n1,0.1,1,abc,2,3\n", ":3: x 'abc' is not a number");
-  expect_error("frame,t,valid,x,y,z\n0,0,1,1\n", ":2: 4 fields, no 'y'");
-  EXPECT_THROW(testkit::read_pose_csv(dir / "missing.csv"), Error);
+  EXPECT_EQ(test::lines_of(test::read_file(csv)).size(), 7u) << "the header and the 6 frames";
 }

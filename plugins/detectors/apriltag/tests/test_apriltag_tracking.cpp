@@ -23,6 +23,8 @@
 #include "yolotag/runner.hpp"
 #include "yolotag/testkit.hpp"
 #include "yolotag/testkit_run.hpp"
+#include "yolotag_eval/evaluate.hpp"
+#include "yolotag_eval/trajectory_io.hpp"
 
 using namespace yolotag;
 using yolotag::testkit::HarnessOptions;
@@ -198,10 +200,11 @@ FlightResult fly(bool track, const std::string& name) {
   std::stringstream all;
   all << in.rdbuf();
   r.csv = all.str();
-  const std::vector<testkit::PoseCsvRow> rows = testkit::read_pose_csv(out);
-  r.frames = int(rows.size());
-  for (const auto& row : rows) r.valid += row.valid ? 1 : 0;
-  r.ate_m = testkit::position_rmse(rows).value_or(1e9);
+  // Scored as yolotag-eval scores it (no alignment, paired by time).
+  const eval::LoadedTrajectory poses = eval::read_trajectory_file(out);
+  r.frames = int(poses.estimate.size());
+  r.valid = int(poses.estimate.valid_count());
+  r.ate_m = r.valid > 0 ? eval::evaluate(poses.estimate, *poses.ground_truth, {}).ate_3d.rmse : 1e9;
   return r;
 }
 

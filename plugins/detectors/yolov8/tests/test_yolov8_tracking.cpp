@@ -23,6 +23,8 @@
 #include "yolotag/runner.hpp"
 #include "yolotag/testkit.hpp"
 #include "yolotag/testkit_run.hpp"
+#include "yolotag_eval/evaluate.hpp"
+#include "yolotag_eval/trajectory_io.hpp"
 
 using namespace yolotag;
 using yolotag::testkit::HarnessOptions;
@@ -293,7 +295,7 @@ TEST(Yolov8Tracking, TrackNeedsTheCameraAndTheMap) {
 namespace {
 
 struct FlightResult {
-  std::vector<testkit::PoseCsvRow> rows;
+  std::vector<eval::TrajectorySample> rows;  // one per frame
   double ate_m = 0;
   int valid = 0;
   std::string detector_log;
@@ -321,9 +323,11 @@ FlightResult fly(bool track) {
   EXPECT_EQ(run.stats.error, "");
   FlightResult r;
   r.detector_log = run.log;
-  r.rows = testkit::read_pose_csv(out);
-  for (const auto& row : r.rows) r.valid += row.valid ? 1 : 0;
-  r.ate_m = testkit::position_rmse(r.rows).value_or(1e9);
+  // Scored as yolotag-eval scores it (no alignment, paired by time).
+  const eval::LoadedTrajectory poses = eval::read_trajectory_file(out);
+  r.rows = poses.estimate.samples;
+  r.valid = int(poses.estimate.valid_count());
+  r.ate_m = r.valid > 0 ? eval::evaluate(poses.estimate, *poses.ground_truth, {}).ate_3d.rmse : 1e9;
   return r;
 }
 

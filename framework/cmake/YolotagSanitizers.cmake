@@ -36,3 +36,16 @@ elseif(YOLOTAG_SANITIZE STREQUAL "thread")
 elseif(NOT YOLOTAG_SANITIZE STREQUAL "")
   message(FATAL_ERROR "YOLOTAG_SANITIZE must be '', 'address' or 'thread', not '${YOLOTAG_SANITIZE}'")
 endif()
+
+# yolotag_without_fuzz_coverage(<target>...): the target keeps ASan + UBSan but not libFuzzer's
+# coverage instrumentation (a counter on every branch, a callback on every comparison). For the
+# compute kernels (rendering, PnP, filtering, vehicle dynamics) that no fuzz target reaches: there
+# coverage guides nothing and, in their per-pixel and per-iteration loops, made the tests that
+# fly the simulator a large part slower (docs/reliability.md).
+function(yolotag_without_fuzz_coverage)
+  if(YOLOTAG_FUZZ)
+    foreach(target ${ARGN})
+      target_compile_options(${target} PRIVATE -fno-sanitize=fuzzer-no-link)
+    endforeach()
+  endif()
+endfunction()

@@ -71,6 +71,10 @@ void close_fd(int& fd) {
   ::dup2(err, STDERR_FILENO);
   // Signals the parent ignores would stay ignored here; a dying library must die visibly.
   std::signal(SIGPIPE, SIG_DFL);
+  // The host may have its own handlers for the fault signals (a crash reporter; a sanitizer,
+  // which turns a SIGSEGV into exit(86)): the probe must report how the library dies, not how
+  // the host's handler ends the process.
+  for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(fault, SIG_DFL);
   for (std::size_t i = first; i < count; ++i) {
     try {
       load(i);

@@ -227,8 +227,18 @@ TEST(FaultInjection, ASinkSlowerThanALiveSourceDropsCountsAndStaysBounded) {
   EXPECT_GT(stats.dropped, 0u);
   EXPECT_EQ(stats.frames + stats.dropped, 3000u) << "every frame written or counted as dropped";
   EXPECT_EQ(test::lines_of(test::read_file(dir / "p.csv")).size(), stats.frames + 1);
-  // 3000 frames of 300 kB would be 900 MB if they queued up.
-  EXPECT_LT(after - before, 100 * 1024) << before << " kB before, " << after << " kB after";
+  // 3000 frames of 300 kB would be 900 MB if they queued up. Under AddressSanitizer freed
+  // blocks stay mapped in its quarantine (256 MB by default) before they are reused: that much
+  // more is allowed there, still far from what queueing would take.
+  long bound_kb = 100 * 1024;
+#if defined(__SANITIZE_ADDRESS__)
+  bound_kb += 256 * 1024;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  bound_kb += 256 * 1024;
+#endif
+#endif
+  EXPECT_LT(after - before, bound_kb) << before << " kB before, " << after << " kB after";
 }
 
 // SIGINT (or SIGTERM), once or twice in quick succession, at 50 random moments of a sim run (the

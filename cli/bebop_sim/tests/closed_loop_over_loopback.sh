@@ -9,7 +9,8 @@
 #   - tracking Hausdorff (true flown path vs reference, 3-D) <= 0.25 m: a controller with a wrong
 #     sign or frame diverges by metres (or trips the geofence), one without feed-forward lags
 #     the eight by more than that;
-#   - if the reference was completed in the time given, the drone landed.
+#   - if the reference was completed in the time given, the drone landed (or was landing at the
+#     cut, for less time than a landing takes).
 # Why the bounds hold on a loaded 2-core machine: the simulator's clock is the frames' clock and
 # falls behind the wall clock when its rendering is starved (docs/bebop.md), so the whole loop
 # slows down together instead of seeing late frames; what load changes is the loop's latency in
@@ -45,7 +46,15 @@ if s["frames_followed"] < 60 or flown_s < 3.0:
     fail.append("followed the reference for %.1f s (%d frames): the loop never got flying" % (flown_s, s["frames_followed"]))
 h = s["tracking_hausdorff_m"]
 if h is None or h > 0.25: fail.append("tracking Hausdorff %s m > 0.25 m" % h)
-if s["completed"] and not s["landed"]: fail.append("the reference was done but the drone did not land")
+# A reference completed just before the wall-clock cut leaves no time to come down (from the
+# eight's 1-1.5 m at the model's 0.5 m/s, slowing near the floor: about 4 s of drone time): the
+# landing must have begun, and it fails only if it went on for twice that without touching down.
+landing = [float(r["t"]) for r in log if r["phase"] == "landing"]
+landing_s = (max(landing) - min(landing)) if landing else 0.0
+if s["completed"] and not s["landed"]:
+    if not landing: fail.append("the reference was done but the controller never began to land")
+    elif landing_s >= 8.0: fail.append("the reference was done but the drone did not land in %.1f s" % landing_s)
+    else: print("landing under way at the cut (%.1f s of it flown)" % landing_s)
 print("flew %.1f s of the reference; Hausdorff %.3f m, Frechet %.3f m, ATE %.3f m; completed %s, landed %s; "
       "real-time factor %s, load %s" % (flown_s, h or -1, s["tracking_frechet_m"] or -1, s["tracking_ate_m"] or -1,
                                          s["completed"], s["landed"], s["realtime_factor"], s["loadavg_after"]))

@@ -8,6 +8,8 @@ yolotag_add_plugin(kalman filter
   # The closed-loop test flies the sim through the controller with the commanded-acceleration input.
   TEST_PLUGINS yolotag_source_sim yolotag_detector_apriltag yolotag_solver_pnp yolotag_sink_csv
                yolotag_sink_controller)
+# The filter's matrix algebra: no fuzzer reaches it (framework/cmake/YolotagSanitizers.cmake).
+yolotag_without_fuzz_coverage(yolotag_kalman_core)
 
 # Fits the noise parameters to one recorded run (record_path) and prints a filter YAML block.
 add_executable(kalman_tune tools/kalman_tune.cpp)

@@ -15,3 +15,4 @@ yolotag_add_shared_library(apriltag NO_SDK
 add_library(yolotag_tag_render STATIC src/tag_renderer.cpp)
 target_link_libraries(yolotag_tag_render PUBLIC yolotag yolotag_apriltag opencv_imgproc opencv_calib3d)
 yolotag_target_defaults(yolotag_tag_render)
+yolotag_without_fuzz_coverage(yolotag_tag_render)  # a supersampling pixel loop for tests

@@ -5,3 +5,5 @@ yolotag_add_shared_library(vehicle
   SOURCES src/quadrotor.cpp src/sim_commands.cpp src/wind.cpp
   LIBRARIES Eigen3::Eigen
   TESTS tests/test_vehicle.cpp)
+# The flight model's integration loop: no fuzzer reaches it (framework/cmake/YolotagSanitizers.cmake).
+yolotag_without_fuzz_coverage(yolotag_vehicle)

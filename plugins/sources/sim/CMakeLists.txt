@@ -28,6 +28,8 @@ yolotag_add_plugin(sim source
         tests/test_render_accuracy.cpp tests/test_sim_source.cpp)
 # No errno from sqrt, and -O3 (full vectoriser cost model): the per-pixel loops vectorise.
 target_compile_options(yolotag_sim_core PRIVATE -fno-math-errno)
+# Pixel kernels: no fuzzer renders (framework/cmake/YolotagSanitizers.cmake).
+yolotag_without_fuzz_coverage(yolotag_sim_core)
 
 if(YOLOTAG_BUILD_TESTS)
   # The same checks on the baseline (SSE2 and scalar) paths that CPUs without AVX2 take.

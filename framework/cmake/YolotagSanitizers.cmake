@@ -3,7 +3,8 @@
 #   address: AddressSanitizer + UndefinedBehaviorSanitizer, every UB report fatal
 #            (-fno-sanitize-recover=undefined), so a finding fails the test that hit it. With
 #            clang the code is also instrumented for libFuzzer's coverage
-#            (-fsanitize=fuzzer-no-link), and tests/fuzz builds the fuzz targets against these
+#            (-fsanitize=fuzzer-no-link; not the compute kernels, see yolotag_without_fuzz_coverage
+#            at the end), and tests/fuzz builds the fuzz targets against these
 #            very libraries instead of compiling the framework a second time.
 #   thread:  ThreadSanitizer, for the runner / queue / stage tests (.ci/sanitize builds only
 #            those targets).

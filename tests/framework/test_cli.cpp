@@ -69,9 +69,9 @@ TEST(Cli, APluginLibraryThatDiesWhileLoadingStopsNeitherValidateNorListNorARun) 
   const fs::path dir = test::fresh_dir("cli_dies_on_load");
   test::write_file(dir / "p.yaml", "source: {plugin: test_source, count: 5}\nsinks: [{plugin: csv, path: out.csv}]\n");
   const std::string dying = std::string(FIXTURE_DIR) + "/dies_on_load";
-  // handle_segv=0: in the ASan tree the sanitizer would turn the fixture's SIGSEGV into its
-  // own exit(86) in the probe; the loader must see the signal a user's build sees.
-  const std::string env = "YOLOTAG_PLUGIN_LOAD_TIMEOUT_S=1 ASAN_OPTIONS=\"$ASAN_OPTIONS:handle_segv=0\" ";
+  // In the ASan tree the sanitizer's SEGV handler is installed here too: the probe resets the
+  // fault signals, so the loader sees the signal a user's build sees.
+  const std::string env = "YOLOTAG_PLUGIN_LOAD_TIMEOUT_S=1 ";
   auto r = test::run_command(env + run_cmd("--plugin-path " + dying + " --list-plugins"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(dying + "/dies_on_load_abort.so: crashed while loading (SIGABRT)"), std::string::npos) << r.output;

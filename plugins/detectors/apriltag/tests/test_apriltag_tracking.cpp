@@ -7,16 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <regex>
-#include <sstream>
 #include <string>
 
 #include "region_search.hpp"
 #include "yolotag/apriltag/tag_renderer.hpp"
+#include "yolotag/common/csv.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/pipeline_config.hpp"
 #include "yolotag/plugin_registry.hpp"
@@ -196,10 +194,7 @@ FlightResult fly(bool track, const std::string& name) {
   EXPECT_EQ(run.stats.error, "");
   FlightResult r;
   r.detector_log = run.log;
-  std::ifstream in(out);
-  std::stringstream all;
-  all << in.rdbuf();
-  r.csv = all.str();
+  r.csv = common::read_text_file(out.string());
   // Scored as yolotag-eval scores it (no alignment, paired by time).
   const eval::LoadedTrajectory poses = eval::read_trajectory_file(out);
   r.frames = int(poses.estimate.size());

@@ -1,8 +1,8 @@
 // Issue 13, point 4: faults injected into real runs. Every file-writing sink on a full disk and
 // in a folder nobody may write; a configuration error found while the stages are made; an image
 // deleted from a folder mid-run; a sink slower than a live source; SIGINT/SIGTERM (once and twice)
-// at 50 random moments of a sim run, each leaving a byte-exact prefix of the uninterrupted CSV
-// that ends on a whole row.
+// at random moments of a sim run (50; 20 under a sanitizer), each leaving a byte-exact prefix of
+// the uninterrupted CSV that ends on a whole row.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <fcntl.h>
@@ -241,12 +241,26 @@ TEST(FaultInjection, ASinkSlowerThanALiveSourceDropsCountsAndStaysBounded) {
   EXPECT_LT(after - before, bound_kb) << before << " kB before, " << after << " kB after";
 }
 
-// SIGINT (or SIGTERM), once or twice in quick succession, at 50 random moments of a sim run (the
-// renderer alone, 15 frames, so that 50 runs take seconds, not minutes): the
+// SIGINT (or SIGTERM), once or twice in quick succession, at random moments of a sim run (the
+// renderer alone, 15 frames, so that the runs take seconds, not minutes): the
 // CSV is a byte-exact prefix of the uninterrupted run's CSV and ends on a whole row; the first
 // signal ends the run cleanly (exit 0), the second at once (exit 130), with every produced row
 // on disk (no empty CSV once rows were produced).
-TEST(FaultInjection, SignalsAtFiftyRandomMomentsLeaveAWholeRowPrefixOfTheFullRun) {
+// 50 moments; 20 under a sanitizer, where every run is about 3x slower (CI runs both trees), and
+// what the sanitizer adds is its checks in the same code paths, not more moments.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSignalRuns = 20;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr int kSignalRuns = 20;
+#else
+constexpr int kSignalRuns = 50;
+#endif
+#else
+constexpr int kSignalRuns = 50;
+#endif
+
+TEST(FaultInjection, SignalsAtRandomMomentsLeaveAWholeRowPrefixOfTheFullRun) {
   const fs::path dir = test::fresh_dir("fault_signals");
   std::string pipeline_text = sim_pipeline("  - {plugin: csv, path: out.csv}\n");
   pipeline_text.replace(pipeline_text.find("detector:"), std::string::npos, "sinks: [{plugin: csv, path: out.csv}]\n");
@@ -258,7 +272,7 @@ TEST(FaultInjection, SignalsAtFiftyRandomMomentsLeaveAWholeRowPrefixOfTheFullRun
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t quiet;  // the 50 statistics tables are not the test's output
+    posix_spawn_file_actions_t quiet;  // the runs' statistics tables are not the test's output
     posix_spawn_file_actions_init(&quiet);
     posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
     posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
@@ -285,7 +299,7 @@ TEST(FaultInjection, SignalsAtFiftyRandomMomentsLeaveAWholeRowPrefixOfTheFullRun
   // slower than the measured one (a moment after the end meets a finished run: exit 0, full CSV).
   std::uniform_real_distribution<double> when(0.0, 1.5 * full_s);
   int with_rows = 0, twice_with_rows = 0;
-  for (int run = 0; run < 50; ++run) {
+  for (int run = 0; run < kSignalRuns; ++run) {
     const int sig = run % 4 < 2 ? SIGINT : SIGTERM;
     const bool twice = run % 2 == 1;
     const double at = when(rng);

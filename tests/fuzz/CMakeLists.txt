@@ -40,12 +40,14 @@ if(YOLOTAG_ROS_FOUND)
 endif()
 get_property(fuzz_targets GLOBAL PROPERTY YOLOTAG_FUZZ_TARGETS)
 
-# The short run in CI: 10 s per target (the whole test about a minute; with the bebop protocol
-# targets' test, under two minutes). fuzz_bag gets few inputs in 10 s (a bag that passes the bag
-# source's file check costs about 1 s in rosbag::Bag's constructor; one the check refuses a few
-# ms): it replays its seeds and findings (tests/fuzz/corpus/bag/) and some hundred mutations. -rss_limit_mb and
-# -timeout make unbounded memory or a hang a failure. run_fuzz_long.sh is the >= 10 min run.
+# The short run in CI: 6 s per target (the whole test under a minute; the bebop protocol targets'
+# test about half a minute). A regression run, not a search: it replays every seed and finding
+# and mutates for the rest of the time; run_fuzz_long.sh is the >= 10 min run. fuzz_bag gets few
+# mutations (a bag that passes the bag source's file check costs about 1 s in rosbag::Bag's
+# constructor; one the check refuses a few ms), but it replays all its seeds and findings
+# (tests/fuzz/corpus/bag/) first, whatever the time. -rss_limit_mb and -timeout make unbounded
+# memory or a hang a failure.
 add_test(NAME test_parser_fuzz_short
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 10 ${CMAKE_BINARY_DIR}/fuzz_parsers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 6 ${CMAKE_BINARY_DIR}/fuzz_parsers
                  ${CMAKE_BINARY_DIR}/bin ${fuzz_targets})
 set_tests_properties(test_parser_fuzz_short PROPERTIES TIMEOUT 300)

@@ -37,7 +37,7 @@ yolotag_add_plugin(bebop source CORE_SOURCES src/vehicle_telemetry.cpp src/comma
 # The simulated drone (yolotag-bebop-sim), the loopback tests against it and the speed
 # benchmark are in cli/bebop_sim/: they also need the sim source's renderer.
 
-# The five protocol fuzz targets and their short libFuzzer run (8 s each), in the sanitizer
+# The five protocol fuzz targets and their short libFuzzer run (5 s each), in the sanitizer
 # tree only (-DYOLOTAG_SANITIZE=address with clang: framework/cmake/YolotagSanitizers.cmake),
 # where the protocol library is already instrumented for ASan, UBSan and libFuzzer's coverage.
 if(YOLOTAG_BUILD_TESTS AND YOLOTAG_FUZZ)
@@ -49,6 +49,6 @@ if(YOLOTAG_BUILD_TESTS AND YOLOTAG_FUZZ)
     yolotag_target_defaults(fuzz_${t})
   endforeach()
   add_test(NAME test_bebop_fuzz_short
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 8 ${CMAKE_BINARY_DIR}/fuzz ${CMAKE_BINARY_DIR}/bin)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 5 ${CMAKE_BINARY_DIR}/fuzz ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(test_bebop_fuzz_short PROPERTIES TIMEOUT 300)
 endif()

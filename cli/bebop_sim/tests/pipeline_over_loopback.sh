@@ -79,9 +79,8 @@ run=$!; wait_for "Connection refused" "$work/c.out"; sleep 1; t0=$(date +%s.%N);
 dt=$(python3 -c "print(round($t1-$t0,3))"); echo "Ctrl-C with no simulator: exit $rc after $dt s"
 python3 -c "import sys; sys.exit(0 if $dt < 1.0 and $rc == 0 else 1)" || { echo "FAIL: Ctrl-C took too long"; fail=1; }
 
-# Ctrl-C while streaming. The current runner (framework/src/runner.cpp, not ours) sometimes
-# hangs on SIGINT with a stage blocked in a queue push (docs/bebop.md): that is reported as
-# such, and a second SIGINT (the runner's "user insists" exit) ends it.
+# Ctrl-C while streaming: the run ends within 1 s with exit 0; one still running 3 s after the
+# signal is a failure (and is killed, so that the test itself ends).
 "$build/bin/yolotag-bebop-sim" --bind 127.0.0.1 --discovery-port $disc --c2d-port $c2d --stream-port $srv \
   --fly spiral_eight --preset clean > "$work/sim2.out" 2>/dev/null &
 sim_pid=$!

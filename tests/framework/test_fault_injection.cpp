@@ -28,6 +28,25 @@ extern char** environ;
 
 namespace {
 
+// Which sanitizer this test program was built with: gcc defines __SANITIZE_*__, clang (gcc 12 has
+// no __has_feature) answers __has_feature.
+#if defined(__has_feature)
+#define YOLOTAG_HAS_FEATURE(x) __has_feature(x)
+#else
+#define YOLOTAG_HAS_FEATURE(x) 0
+#endif
+#if defined(__SANITIZE_ADDRESS__) || YOLOTAG_HAS_FEATURE(address_sanitizer)
+constexpr bool kUnderAddressSanitizer = true;
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+#if defined(__SANITIZE_THREAD__) || YOLOTAG_HAS_FEATURE(thread_sanitizer)
+constexpr bool kUnderSanitizer = true;
+#else
+constexpr bool kUnderSanitizer = kUnderAddressSanitizer;
+#endif
+#undef YOLOTAG_HAS_FEATURE
+
 std::string run_cmd(const std::string& args) {
   return test::yolotag_run() + " --plugin-path " + TEST_PLUGIN_DIR + " " + args;
 }
@@ -230,14 +249,7 @@ TEST(FaultInjection, ASinkSlowerThanALiveSourceDropsCountsAndStaysBounded) {
   // 3000 frames of 300 kB would be 900 MB if they queued up. Under AddressSanitizer freed
   // blocks stay mapped in its quarantine (256 MB by default) before they are reused: that much
   // more is allowed there, still far from what queueing would take.
-  long bound_kb = 100 * 1024;
-#if defined(__SANITIZE_ADDRESS__)
-  bound_kb += 256 * 1024;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  bound_kb += 256 * 1024;
-#endif
-#endif
+  const long bound_kb = 100 * 1024 + (kUnderAddressSanitizer ? 256 * 1024 : 0);
   EXPECT_LT(after - before, bound_kb) << before << " kB before, " << after << " kB after";
 }
 
@@ -248,17 +260,7 @@ TEST(FaultInjection, ASinkSlowerThanALiveSourceDropsCountsAndStaysBounded) {
 // on disk (no empty CSV once rows were produced).
 // 50 moments; 20 under a sanitizer, where every run is about 3x slower (CI runs both trees), and
 // what the sanitizer adds is its checks in the same code paths, not more moments.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSignalRuns = 20;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr int kSignalRuns = 20;
-#else
-constexpr int kSignalRuns = 50;
-#endif
-#else
-constexpr int kSignalRuns = 50;
-#endif
+constexpr int kSignalRuns = kUnderSanitizer ? 20 : 50;
 
 TEST(FaultInjection, SignalsAtRandomMomentsLeaveAWholeRowPrefixOfTheFullRun) {
   const fs::path dir = test::fresh_dir("fault_signals");

@@ -211,7 +211,8 @@ class Yolov8Detector final : public Detector {
         throw ConfigError(p.has("family") ? "family" : "metadata",
                           "the model finds markers of " + yolotag::apriltag::join_names(spec_.families) + ", not " +
                               family);
-      target_class_ = static_cast<int>(f - spec_.families.begin());
+      // A one-class model finds markers of all its families; the decode keeps the family's.
+      target_class_ = spec_.nc == 1 ? 0 : static_cast<int>(f - spec_.families.begin());
     }
     decoder_.reset();
     code_reader_.reset();
@@ -361,7 +362,8 @@ class Yolov8Detector final : public Detector {
     };
     std::vector<Item> items;
     for (yv::Candidate& c : cands) {
-      // A class-agnostic model's class is the family: other families' markers are not ours.
+      // A class-agnostic model's class is the family: other families' markers are not ours
+      // (a one-class model's markers all are candidates; the decode rejects other families).
       if (spec_.class_agnostic && c.cls != target_class_) continue;
       yv::to_image(&c, lb);
       Item it;

@@ -65,8 +65,11 @@ ModelSpec load_model_spec(const std::filesystem::path& path) {
       if (!s.ids.empty()) throw fail("ids", "a class-agnostic model has no ids (they come from decoding)");
       if (!root["families"]) throw fail("families", "missing (the family of each class)");
       s.families = root["families"].as<std::vector<std::string>>();
-      if (static_cast<int>(s.families.size()) != s.nc)
-        throw fail("families", std::to_string(s.families.size()) + " families for " + std::to_string(s.nc) + " classes");
+      if (s.families.empty()) throw fail("families", "empty");
+      // One class per family, or one class for a marker of any of them (train.py merge_classes)
+      if (s.nc != 1 && static_cast<int>(s.families.size()) != s.nc)
+        throw fail("families", std::to_string(s.families.size()) + " families for " + std::to_string(s.nc) +
+                                   " classes (one per class, or any number for one class)");
       if (!root["family"]) s.family = s.families.front();
     }
     if (root["conf"]) s.confidence = root["conf"].as<double>();

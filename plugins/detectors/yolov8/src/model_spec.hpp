@@ -26,9 +26,10 @@ struct ModelSpec {
   std::vector<int> strides = {8, 16, 32}; // raw: one per level
   std::vector<std::string> outputs;       // raw: box8 cls8 kpt8 box16 ... (empty: by order)
   std::vector<int> ids;                   // class -> marker id (empty: class index + id_offset)
-  // Class-agnostic model (train/gen): class c is a marker of family families[c], any id; the
-  // id comes from decoding, its keypoints are the corners in the image-based order (the first
-  // is the one towards the image's top-left from the marker's centre, then clockwise).
+  // Class-agnostic model (train/gen): class c is a marker of family families[c], any id, or,
+  // with nc 1, class 0 is a marker of any of `families` (the decode decides which); the id
+  // comes from decoding, its keypoints are the corners in the image-based order (the first is
+  // the one towards the image's top-left from the marker's centre, then clockwise).
   bool class_agnostic = false;
   std::vector<std::string> families;
   std::string family = "tag36h11";        // the family the model's markers are (agnostic: the first)

@@ -212,6 +212,8 @@ TEST(Yolov8Decode, ClassAgnosticSidecarGivesTheFamilyOfEachClass) {
   EXPECT_TRUE(s.ids.empty());
   const std::string bad = testing::TempDir() + "/agnostic_bad.yaml";
   for (const char* text : {"nc: 2\nnkpt: 4\nclass_agnostic: true\nfamilies: [tag36h11]\n",
+                           "nc: 2\nnkpt: 4\nclass_agnostic: true\nfamilies: [tag36h11, tag25h9, tag16h5]\n",
+                           "nc: 1\nnkpt: 4\nclass_agnostic: true\nfamilies: []\n",
                            "nc: 1\nnkpt: 0\nclass_agnostic: true\nfamilies: [tag36h11]\n",
                            "nc: 1\nnkpt: 4\nclass_agnostic: true\n",
                            "nc: 1\nnkpt: 4\nids: [3]\nclass_agnostic: true\nfamilies: [tag36h11]\n"}) {
@@ -223,6 +225,18 @@ TEST(Yolov8Decode, ClassAgnosticSidecarGivesTheFamilyOfEachClass) {
       EXPECT_NE(std::string(e.what()).find("agnostic_bad.yaml"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(Yolov8Decode, OneClassSidecarCoversEveryFamilyItLists) {
+  // train.py merge_classes: class 0 is a marker of any of the families; the decode decides which
+  const std::string path = testing::TempDir() + "/agnostic1.yaml";
+  std::ofstream(path) << "format: yolotag-raw-v1\ninput: {width: 448, height: 256}\nnc: 1\nnkpt: 4\n"
+                         "class_agnostic: true\nnames: [marker]\nfamilies: [tag36h11, tag25h9, tag16h5]\n";
+  const yv::ModelSpec s = yv::load_model_spec(path);
+  EXPECT_TRUE(s.class_agnostic);
+  EXPECT_EQ(s.nc, 1);
+  EXPECT_EQ(s.families, (std::vector<std::string>{"tag36h11", "tag25h9", "tag16h5"}));
+  EXPECT_EQ(s.family, "tag36h11");
 }
 
 }  // namespace

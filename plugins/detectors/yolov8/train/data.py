@@ -74,9 +74,11 @@ def read_data_yaml(root):
 class RamDataset:
     """Every image of a split, letterboxed to (w, h) and kept as one uint8 array."""
 
-    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print, canonical=False, reuse=None):
+    def __init__(self, roots, split, w, h, nkpt=4, max_images=0, log=print, canonical=False, reuse=None,
+                 merge_classes=False):
         """reuse: an earlier RamDataset of the same size and settings whose decoded images and
-        labels are copied for the files it has (a rescan that found new chunks decodes only those)."""
+        labels are copied for the files it has (a rescan that found new chunks decodes only those).
+        merge_classes: every label's class becomes 0 (a one-class model)."""
         if isinstance(roots, str):
             roots = [roots]
         files = []
@@ -109,6 +111,8 @@ class RamDataset:
             self.images[i], r, left, top = letterbox(img, w, h)
             lp = p.replace(os.sep + "images" + os.sep, os.sep + "labels" + os.sep).rsplit(".", 1)[0] + ".txt"
             lab = parse_label_file(lp, w0, h0, nkpt)
+            if merge_classes:
+                lab[:, 0] = 0
             lab[:, [1, 3]] = lab[:, [1, 3]] * r + left
             lab[:, [2, 4]] = lab[:, [2, 4]] * r + top
             for k in range(nkpt):

@@ -140,7 +140,11 @@ def write_sidecar(path, model, cfg, w, h, conf, metrics, fmt="yolotag-raw-v1"):
         input=dict(width=w, height=h, channels="bgr", scale=1.0 / 255.0, letterbox_pad=114),
         nc=model.nc, reg_max=model.reg_max, nkpt=model.nkpt, strides=list(model.strides),
         outputs=output_names(model))
-    if cfg.get("names") and not cfg.get("ids"):
+    if cfg.get("merge_classes"):
+        # one class, "a marker of one of these families": the family and id come from decoding
+        side.update(class_agnostic=True, names=list(cfg["names"]), families=list(cfg["families"]),
+                    family=cfg["families"][0])
+    elif cfg.get("names") and not cfg.get("ids"):
         # class-agnostic model (train/gen): the class is the marker family, the id comes from decoding
         side.update(class_agnostic=True, names=list(cfg["names"]), families=list(cfg["names"]),
                     family=cfg["names"][0])

@@ -49,6 +49,12 @@ DEFAULTS = dict(
     # canonical_corners: the keypoints' order is image-based (data.canonicalise_corners), for
     # class-agnostic models whose id (and so the tag's rotation) comes from decoding
     canonical_corners=False,
+    # merge_classes: every label becomes class 0 (nc 1): one "marker" class for all the families
+    # listed in `families`, the family (and id) coming from decoding, as the plugin does
+    merge_classes=False, families=None,
+    # init_from: a checkpoint whose EMA weights start this run (a fresh optimizer and schedule);
+    # a class head of another width starts from the mean of that checkpoint's class channels
+    init_from=None,
     aug=dict(mosaic=0.5, affine=0.8, degrees=5.0, translate=0.1, scale=[0.7, 1.4], shear=2.0, perspective=0.0003,
              hsv=0.8, blur=0.3, noise=0.3),
     loss=dict(box=7.5, cls=0.5, dfl=1.5, pose=12.0, kobj=1.0),
@@ -75,6 +81,8 @@ def load_config(path, overrides):
                                for d in cfg["val_data"]]
         cfg["data_glob"] = [d if os.path.isabs(d) else os.path.normpath(os.path.join(base, d))
                             for d in cfg["data_glob"]]
+        if cfg["init_from"] and not os.path.isabs(cfg["init_from"]):
+            cfg["init_from"] = os.path.normpath(os.path.join(base, cfg["init_from"]))
     for o in overrides:
         k, v = o.split("=", 1)
         cfg[k] = yaml.safe_load(v)
@@ -130,6 +138,28 @@ def model_from_cfg(cfg):
     return YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"])
 
 
+def init_weights(model, path, log):
+    """Loads a checkpoint's EMA weights into `model`; a class head whose output count differs
+    (e.g. four family classes -> one marker class) gets the mean of the old class channels."""
+    src = torch.load(path, map_location="cpu")
+    src = src["ema"] if "ema" in src else src["model"]
+    dst = model.state_dict()
+    merged = []
+    for k, v in dst.items():
+        if k not in src:
+            raise SystemExit(f"init_from {path}: no weights for {k}")
+        w = src[k]
+        if w.shape != v.shape:
+            if w.dim() >= 1 and w.shape[1:] == v.shape[1:] and v.shape[0] == 1:
+                w = w.mean(0, keepdim=True)
+                merged.append(k)
+            else:
+                raise SystemExit(f"init_from {path}: {k} is {tuple(w.shape)}, the model needs {tuple(v.shape)}")
+        dst[k] = w.to(v.dtype)
+    model.load_state_dict(dst)
+    log(f"weights from {path}" + (f" (class channels averaged: {', '.join(merged)})" if merged else ""))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", help="training config YAML (see configs/)")
@@ -171,9 +201,13 @@ def main(argv=None):
     t0 = time.time()
     roots = train_roots()
     canon = bool(cfg["canonical_corners"])
-    train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log, canonical=canon)
+    merge = bool(cfg["merge_classes"])
+    if merge and cfg["nc"] != 1:
+        raise SystemExit(f"merge_classes needs nc 1, the config has nc {cfg['nc']}")
+    train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log, canonical=canon,
+                       merge_classes=merge)
     val = RamDataset(cfg["val_data"] or cfg["data"], "val", w, h, cfg["nkpt"], cfg["val_images"], log=log,
-                     canonical=canon)
+                     canonical=canon, merge_classes=merge)
     log(f"data in RAM: {len(train)} train, {len(val)} val images ({train.images.nbytes / 1e9:.2f} GB), "
         f"{sum(len(l) for l in train.labels)} train markers, {time.time() - t0:.0f} s")
 
@@ -195,6 +229,9 @@ def main(argv=None):
         epoch, it_in_epoch, global_it = ckpt["epoch"], ckpt["it_in_epoch"], ckpt["global_it"]
         best, train_seconds = ckpt["best"], ckpt.get("train_seconds", 0.0)
         log(f"resumed at epoch {epoch} iteration {it_in_epoch}/{iters_per_epoch} (global {global_it})")
+    elif cfg["init_from"]:
+        init_weights(model, cfg["init_from"], log)
+        ema = ModelEMA(model, cfg["ema_decay"], cfg["ema_tau"])
 
     def checkpoint(tag=""):
         save_atomic(dict(cfg=cfg, model=model.state_dict(), ema=ema.ema.state_dict(), ema_updates=ema.updates,
@@ -227,7 +264,7 @@ def main(argv=None):
                 aug = None
                 # decodes only the new chunks' images (peak RAM: both copies)
                 train = RamDataset(roots, "train", w, h, cfg["nkpt"], cfg["max_train_images"], log=log,
-                                   canonical=canon, reuse=train)
+                                   canonical=canon, reuse=train, merge_classes=merge)
                 log(f"data rescanned: {len(roots)} roots, {len(train)} train images, "
                     f"{sum(len(l) for l in train.labels)} markers")
         first_epoch = False

@@ -153,6 +153,11 @@ def main():
             for x in sets:
                 cmd += ["--set", x]
             r = subprocess.run(cmd, capture_output=True, text=True)
+            if r.returncode != 0 and "cannot simulate this pipeline" in r.stderr:
+                # a random flight the sim refuses (it leaves the room): its seed always does, so
+                # the chunk has one flight fewer, the same on every machine
+                print(f"flight {prefix} skipped: {r.stderr.strip()}", flush=True)
+                continue
             if r.returncode != 0:
                 raise SystemExit(f"flight {prefix} failed ({r.returncode}): {r.stderr.strip()}")
             relabel(tmp, prefix, fam, ids, rows)

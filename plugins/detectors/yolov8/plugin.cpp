@@ -93,8 +93,10 @@ class Yolov8Detector final : public Detector {
     s.add_bool("read_code", true).describe(
         "class-agnostic model: where libapriltag decodes nothing, read the code through the homography of the "
         "network's (refined) corners and match it against the family's code book");
-    s.add_int("code_max_hamming", 2).range(0, 3).describe(
-        "bit errors accepted when reading the code through the network's corners");
+    s.add("code_max_hamming", ParamType::kInt).optional().range(0, 3).describe(
+        "bit errors accepted when reading the code through the network's corners (default: the family's, "
+        "CodeReader::default_max_hamming: 2, tag16h5 1, whose 30 short codes a random pattern would match "
+        "within 2 bits 25 % of the time)");
     s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
     s.add_bool("track", false).describe(
         "map-guided tracking: the network on the whole frame only every full_every frames, where no prediction "
@@ -214,6 +216,11 @@ class Yolov8Detector final : public Detector {
       // A one-class model finds markers of all its families; the decode keeps the family's.
       target_class_ = spec_.nc == 1 ? 0 : static_cast<int>(f - spec_.families.begin());
     }
+    // Only a code reader needs it (a family without a square border has none, and throws there).
+    const auto code_max_hamming = [&] {
+      return p.has("code_max_hamming") ? static_cast<int>(p.get_int("code_max_hamming"))
+                                       : yolotag::apriltag::CodeReader::default_max_hamming(family);
+    };
     decoder_.reset();
     code_reader_.reset();
     try {
@@ -221,7 +228,7 @@ class Yolov8Detector final : public Detector {
         decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
       if (spec_.class_agnostic && p.get_bool("read_code"))
         code_reader_ = std::make_unique<yolotag::apriltag::CodeReader>(
-            family, static_cast<int>(p.get_int("code_max_hamming")));
+            family, code_max_hamming());
     } catch (const std::exception& e) {
       throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
     }
@@ -234,7 +241,7 @@ class Yolov8Detector final : public Detector {
       // predicted corners for every model (the lab model too), libapriltag where that fails.
       try {
         track_reader_ = std::make_unique<yolotag::apriltag::CodeReader>(
-            family, static_cast<int>(p.get_int("code_max_hamming")));
+            family, code_max_hamming());
       } catch (const std::exception& e) {
         throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
       }

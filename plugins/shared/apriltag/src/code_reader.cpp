@@ -63,6 +63,26 @@ double plane_at(const cv::Vec3d& p, const cv::Point2i& c) { return p[0] + p[1] *
 
 }  // namespace
 
+double CodeReader::random_match_chance(const std::string& family, int max_hamming) {
+  if (!has_square_border(family))
+    throw std::invalid_argument("code reading needs a square-border family; '" + family + "' is not one of " +
+                                join_names(square_border_family_names()));
+  const FamilyPtr f = create_family(family);
+  const int n = static_cast<int>(f->nbits);
+  double ball = 0.0, choose = 1.0;  // sum of C(n, i) for i <= max_hamming
+  for (int i = 0; i <= max_hamming; ++i) {
+    ball += choose;
+    choose = choose * (n - i) / (i + 1);
+  }
+  return std::min(1.0, static_cast<double>(f->ncodes) * 4.0 * ball / std::ldexp(1.0, n));
+}
+
+int CodeReader::default_max_hamming(const std::string& family) {
+  int h = 0;
+  while (h < 2 && random_match_chance(family, h + 1) <= 0.05) ++h;
+  return h;
+}
+
 CodeReader::CodeReader(const std::string& family, int max_hamming) : family_(family), max_hamming_(max_hamming) {
   if (!has_square_border(family))
     throw std::invalid_argument("code reading needs a square-border family; '" + family + "' is not one of " +

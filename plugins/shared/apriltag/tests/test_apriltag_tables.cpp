@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/corner_convention.hpp"
 #include "yolotag/apriltag/families.hpp"
 #include "yolotag/apriltag/tag_image.hpp"
@@ -65,4 +66,17 @@ TEST(CornerConvention, FrameworkOrderPixelCentresAndCropMapping) {
   const auto s = framework_corners(det, 2.0, cv::Point2d(100, 50));
   EXPECT_DOUBLE_EQ(s[0].x, 100 + 10.5 / 2 - 0.5);
   EXPECT_DOUBLE_EQ(s[0].y, 50 + 0.5 / 2 - 0.5);
+}
+
+TEST(CodeReader, DefaultBitErrorsFollowTheChanceThatRandomBitsMatchACode) {
+  // ncodes * 4 rotations * (codes within h bits) / 2^nbits, worked by hand
+  EXPECT_NEAR(CodeReader::random_match_chance("tag16h5", 0), 30.0 * 4 / 65536, 1e-12);
+  EXPECT_NEAR(CodeReader::random_match_chance("tag16h5", 1), 30.0 * 4 * 17 / 65536, 1e-12);
+  EXPECT_NEAR(CodeReader::random_match_chance("tag16h5", 2), 30.0 * 4 * 137 / 65536, 1e-12);
+  EXPECT_NEAR(CodeReader::random_match_chance("tag36h11", 2), 587.0 * 4 * 667 / 68719476736.0, 1e-15);
+  EXPECT_EQ(CodeReader::default_max_hamming("tag16h5"), 1);
+  EXPECT_EQ(CodeReader::default_max_hamming("tag25h9"), 2);
+  EXPECT_EQ(CodeReader::default_max_hamming("tag36h11"), 2);
+  EXPECT_EQ(CodeReader::default_max_hamming("tagStandard41h12"), 2);
+  EXPECT_THROW(CodeReader::default_max_hamming("tagCircle21h7"), std::invalid_argument);
 }

@@ -51,6 +51,15 @@ class CodeReader {
 
   const std::string& family() const { return family_; }
 
+  // The bit errors a reader of `family` accepts by default: the most, up to 2, at which a
+  // pattern of random bits falls within that distance of one of the family's codes (under any
+  // of the 4 rotations) with a chance of at most 5 %, ncodes * 4 * sum_{i<=h} C(nbits, i) / 2^nbits.
+  // tag16h5 (30 codes of 16 bits): 1 (3.1 %; 2 would accept 25 %); tag25h9, tag36h11,
+  // tagStandard41h12: 2 (0.14 %, 0.002 %, 0.0003 %). Throws like the constructor.
+  static int default_max_hamming(const std::string& family);
+  // That chance for `family` at `max_hamming`.
+  static double random_match_chance(const std::string& family, int max_hamming);
+
  private:
   std::string family_;
   int max_hamming_ = 2;

@@ -31,6 +31,7 @@
 #include "region_tracker.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/families.hpp"
+#include "yolotag/landmark_map.hpp"
 #include "yolotag/detector.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/plugin.hpp"
@@ -97,6 +98,14 @@ class Yolov8Detector final : public Detector {
         "bit errors accepted when reading the code through the network's corners (default: the family's, "
         "CodeReader::default_max_hamming: 2, tag16h5 1, whose 30 short codes a random pattern would match "
         "within 2 bits 25 % of the time)");
+    s.add_bool("read_map_codes", true).describe(
+        "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
+        "the family's codes is read again against the map's ids only, with up to map_code_max_hamming bit "
+        "errors (ids outside the map still come from the whole family)");
+    s.add("map_code_max_hamming", ParamType::kInt).optional().range(0, 16).describe(
+        "bit errors accepted when reading against the map's ids (default: CodeReader::"
+        "default_max_hamming_among: never two of the map's codes within reach, random bits matching one at "
+        "most 5 % of the time; 8 ids of tag36h11: 5 or more)");
     s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
     s.add_bool("track", false).describe(
         "map-guided tracking: the network on the whole frame only every full_every frames, where no prediction "
@@ -231,6 +240,13 @@ class Yolov8Detector final : public Detector {
             family, code_max_hamming());
     } catch (const std::exception& e) {
       throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
+    }
+    map_ids_.clear();
+    map_max_hamming_ = -1;
+    if (code_reader_ && p.get_bool("read_map_codes") && ctx.map && ctx.map->family() == family) {
+      for (const yolotag::Landmark& lm : ctx.map->landmarks()) map_ids_.push_back(lm.id);
+      map_max_hamming_ = p.has("map_code_max_hamming") ? static_cast<int>(p.get_int("map_code_max_hamming"))
+                                                       : code_reader_->default_max_hamming_among(map_ids_);
     }
     track_reader_.reset();
     tracker_.reset();
@@ -412,7 +428,9 @@ class Yolov8Detector final : public Detector {
         if (spec_.class_agnostic) {
           // The network's corners come in the image-based order; the code says which is the
           // tag's top-left (rotation), and a crop whose bits match no code is not a marker.
-          const yolotag::apriltag::CodeReading r = code_reader_->read(grey, d.corners);
+          yolotag::apriltag::CodeReading r = code_reader_->read(grey, d.corners);
+          // Few candidate codes tolerate more bit errors (blur, noise) at the same risk.
+          if (!r.ok && map_max_hamming_ > 0) r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
           if (!r.ok) continue;
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
@@ -495,6 +513,8 @@ class Yolov8Detector final : public Detector {
   std::vector<std::string> out_names_;
   std::unique_ptr<yv::RegionDecoder> decoder_;
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
+  std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
+  int map_max_hamming_ = -1;  // < 0: no reading against the map
   // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and
   // when the network runs; what happened, printed at close.
   std::unique_ptr<yolotag::apriltag::CodeReader> track_reader_;

@@ -121,9 +121,12 @@ CodeReader::CodeReader(const std::string& family, int max_hamming) : family_(fam
     for (int c = bs - 1; c < bs + wb + 1; ++c)
       if (r == bs - 1 || r == bs + wb || c == bs - 1 || c == bs + wb) outer_.emplace_back(c, r);
   codes_.assign(f->codes, f->codes + f->ncodes);
+  all_codes_.resize(codes_.size());
+  for (std::size_t c = 0; c < codes_.size(); ++c) all_codes_[c] = static_cast<int>(c);
 }
 
-CodeReading CodeReader::read(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const {
+std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                         CodeReading* out) const {
   CV_Assert(grey.type() == CV_8UC1 && grey.cols >= 2 && grey.rows >= 2);
   const double bs = border_start_, wb = width_at_border_;
   // In single precision, as the reference (cv2.getPerspectiveTransform on float32 points).
@@ -139,7 +142,6 @@ CodeReading CodeReader::read(const cv::Mat& grey, const std::array<cv::Point2d, 
   const cv::Vec3d pb = rev ? fit_plane(outer_, vout) : fit_plane(inner_, vin);
   const cv::Vec3d pw = rev ? fit_plane(inner_, vin) : fit_plane(outer_, vout);
 
-  CodeReading out;
   std::vector<int> bits(static_cast<std::size_t>(nbits_));
   std::vector<double> thr(bits.size());
   double contrast = 0.0;
@@ -150,27 +152,88 @@ CodeReading CodeReader::read(const cv::Mat& grey, const std::array<cv::Point2d, 
     bits[i] = vals[i] > thr[i] ? 1 : 0;
   }
   contrast /= static_cast<double>(bits.size());
-  out.contrast = contrast;
+  out->contrast = contrast;
   if (contrast > 0) {
     double m = 0.0;
     for (std::size_t i = 0; i < bits.size(); ++i) m += std::abs(vals[i] - thr[i]);
-    out.margin = m / static_cast<double>(bits.size()) / std::max(std::abs(contrast), 1e-6);
+    out->margin = m / static_cast<double>(bits.size()) / std::max(std::abs(contrast), 1e-6);
   }
+  return bits;
+}
+
+void CodeReader::match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming,
+                       CodeReading* out) const {
   int best_d = std::numeric_limits<int>::max(), best_i = -1, best_k = -1;
   for (int k = 0; k < 4; ++k) {
     std::uint64_t word = 0;  // the sampled bits read in rotation k, most significant first
     for (int i = 0; i < nbits_; ++i)
       word = (word << 1) | static_cast<std::uint64_t>(bits[static_cast<std::size_t>(
                                perms_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)])]);
-    for (std::size_t c = 0; c < codes_.size(); ++c) {
-      const int d = static_cast<int>(std::bitset<64>(codes_[c] ^ word).count());
-      if (d < best_d) best_d = d, best_i = static_cast<int>(c), best_k = k;
+    for (const int c : candidates) {
+      const int d = static_cast<int>(std::bitset<64>(codes_[static_cast<std::size_t>(c)] ^ word).count());
+      if (d < best_d) best_d = d, best_i = c, best_k = k;
     }
   }
-  out.hamming = best_d;
-  out.ok = contrast > 0 && best_d <= max_hamming_;
-  if (out.ok) out.id = best_i, out.rotation = best_k;
+  out->hamming = best_d;
+  out->ok = out->contrast > 0 && best_i >= 0 && best_d <= max_hamming;
+  if (out->ok) out->id = best_i, out->rotation = best_k;
+}
+
+CodeReading CodeReader::read(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const {
+  CodeReading out;
+  const std::vector<int> bits = sample_bits(grey, corners, &out);
+  match(bits, all_codes_, max_hamming_, &out);
   return out;
+}
+
+CodeReading CodeReader::read_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                   const std::vector<int>& ids, int max_hamming) const {
+  if (max_hamming < 0 || max_hamming > 16)
+    throw std::invalid_argument("max_hamming " + std::to_string(max_hamming) + " is outside 0..16");
+  std::vector<int> candidates;
+  for (const int id : ids)
+    if (id >= 0 && id < static_cast<int>(codes_.size())) candidates.push_back(id);
+  CodeReading out;
+  const std::vector<int> bits = sample_bits(grey, corners, &out);
+  match(bits, candidates, max_hamming, &out);
+  return out;
+}
+
+int CodeReader::default_max_hamming_among(const std::vector<int>& ids) const {
+  std::vector<int> candidates;
+  for (const int id : ids)
+    if (id >= 0 && id < static_cast<int>(codes_.size())) candidates.push_back(id);
+  if (candidates.empty()) return 0;
+  // Least distance between two of the codes, or a code and its own turned copies: the bits a
+  // marker of code a shows unturned, matched against every (code, rotation) but (a, 0).
+  int least = nbits_;
+  for (const int a : candidates) {
+    std::vector<int> bits(static_cast<std::size_t>(nbits_));
+    for (int i = 0; i < nbits_; ++i)
+      bits[static_cast<std::size_t>(perms_[0][static_cast<std::size_t>(i)])] =
+          static_cast<int>((codes_[static_cast<std::size_t>(a)] >> (nbits_ - 1 - i)) & 1u);
+    for (int k = 0; k < 4; ++k) {
+      std::uint64_t word = 0;
+      for (int i = 0; i < nbits_; ++i)
+        word = (word << 1) | static_cast<std::uint64_t>(bits[static_cast<std::size_t>(
+                                 perms_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)])]);
+      for (const int c : candidates) {
+        if (c == a && k == 0) continue;
+        least = std::min(least, static_cast<int>(std::bitset<64>(codes_[static_cast<std::size_t>(c)] ^ word).count()));
+      }
+    }
+  }
+  int h = 0;
+  double ball = 1.0, choose = 1.0;  // sum of C(nbits, i) for i <= h
+  for (;;) {
+    const int next = h + 1;
+    choose = choose * (nbits_ - h) / next;
+    const double chance = static_cast<double>(candidates.size()) * 4.0 * (ball + choose) / std::ldexp(1.0, nbits_);
+    if (2 * next + 1 > least || chance > 0.05 || next > 16) break;
+    ball += choose;
+    h = next;
+  }
+  return h;
 }
 
 std::array<cv::Point2d, 4> CodeReader::tag_corners(const std::array<cv::Point2d, 4>& given, int rotation) {

@@ -1,5 +1,6 @@
 // The family table and tag images every user of libapriltag in the tree shares.
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -79,4 +80,19 @@ TEST(CodeReader, DefaultBitErrorsFollowTheChanceThatRandomBitsMatchACode) {
   EXPECT_EQ(CodeReader::default_max_hamming("tag36h11"), 2);
   EXPECT_EQ(CodeReader::default_max_hamming("tagStandard41h12"), 2);
   EXPECT_THROW(CodeReader::default_max_hamming("tagCircle21h7"), std::invalid_argument);
+}
+
+TEST(CodeReader, ReadingAgainstAFewIdsToleratesMoreBitErrors) {
+  const CodeReader reader("tag36h11", 2);
+  const std::vector<int> lab = {1, 2, 3, 4, 5, 6, 7, 8};
+  const int h = reader.default_max_hamming_among(lab);
+  std::printf("tag36h11 ids 1-8: %d bit errors\n", h);
+  // tag36h11's codes are at least 11 bits apart (so at least 5 errors are never ambiguous), and
+  // 8 codes x 4 rotations x sum_{i<=5} C(36, i) / 2^36 = 0.02 % of random patterns match within 5
+  EXPECT_GE(h, 5);
+  EXPECT_LE(h, 16);
+  // One id: only the code's own turned copies bound the distance; the chance rule still holds.
+  EXPECT_GE(reader.default_max_hamming_among({0}), 5);
+  EXPECT_EQ(reader.default_max_hamming_among({}), 0);
+  EXPECT_EQ(reader.default_max_hamming_among({100000}), 0);  // not of the family: ignored
 }

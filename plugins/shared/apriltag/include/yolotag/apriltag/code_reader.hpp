@@ -46,6 +46,13 @@ class CodeReader {
   // screen). Samples outside the image are clamped to its edge.
   CodeReading read(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const;
 
+  // The same reading matched against the codes of `ids` only (e.g. the ids of the pipeline's
+  // map), accepting up to `max_hamming` bit errors (0..16): with a few candidate codes a larger
+  // distance is as safe as a small one over the whole code book (default_max_hamming_among).
+  // Ids outside the family are ignored.
+  CodeReading read_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, const std::vector<int>& ids,
+                         int max_hamming) const;
+
   // The corners in the tag's own order for a reading: given[(i + rotation) % 4].
   static std::array<cv::Point2d, 4> tag_corners(const std::array<cv::Point2d, 4>& given, int rotation);
 
@@ -59,6 +66,11 @@ class CodeReader {
   static int default_max_hamming(const std::string& family);
   // That chance for `family` at `max_hamming`.
   static double random_match_chance(const std::string& family, int max_hamming);
+  // For read_among(ids): the most bit errors at which no pattern lies that close to two of the
+  // codes (under any rotations: half their least distance, rounded down, so a read is never
+  // ambiguous) and random bits match one of them with a chance of at most 5 %
+  // (len(ids) * 4 * sum_{i<=h} C(nbits, i) / 2^nbits). 8 ids of tag36h11: 5 or more.
+  int default_max_hamming_among(const std::vector<int>& ids) const;
 
  private:
   std::string family_;
@@ -70,6 +82,13 @@ class CodeReader {
   std::array<std::vector<int>, 4> perms_;      // per rotation: code bit i is sampled bit perms_[k][i]
   std::vector<cv::Point2i> inner_, outer_;     // the rings just inside / outside the square's edge
   std::vector<std::uint64_t> codes_;
+
+  // The bits sampled through the corners (sampled order) and the reading's contrast and margin.
+  std::vector<int> sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, CodeReading* out) const;
+  // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and
+  // ok, id and rotation when within max_hamming and the contrast is positive.
+  void match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming, CodeReading* out) const;
+  std::vector<int> all_codes_;  // 0..ncodes-1
 };
 
 }  // namespace yolotag::apriltag

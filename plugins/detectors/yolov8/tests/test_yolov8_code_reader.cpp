@@ -111,3 +111,39 @@ TEST(CodeReader, RefusesFamiliesItCannotRead) {
 }
 
 }  // namespace
+
+TEST(CodeReader, ReadingAgainstTheMapsIdsAcceptsMoreErrorsOnlyForThoseIds) {
+  const std::vector<Fixture> fx = load();
+  const auto find = [&](const std::string& file) {
+    for (const Fixture& f : fx)
+      if (f.file == file) return f;
+    ADD_FAILURE() << "no fixture " << file;
+    return Fixture{};
+  };
+  const ya::CodeReader reader("tag36h11", 2);
+  // A clean marker of id 7: read among a map that has it, not among one that has not, even
+  // with 5 bit errors allowed (tag36h11's codes are at least 11 bits apart).
+  const Fixture clean = find("clean_36h11_7.png");
+  const ya::CodeReading in_map = reader.read_among(image(clean), clean.corners, {3, 7, 9}, 5);
+  EXPECT_TRUE(in_map.ok);
+  EXPECT_EQ(in_map.id, 7);
+  EXPECT_EQ(in_map.rotation, 0);
+  EXPECT_EQ(in_map.hamming, 0);
+  EXPECT_FALSE(reader.read_among(image(clean), clean.corners, {1, 2, 3}, 5).ok);
+  // The wrong code lies 7 or more bits from every code: with a map of its nearest code's id it is
+  // rejected with 6 errors allowed and read as that id with 7.
+  const Fixture wrong = find("wrong_code_36h11.png");
+  EXPECT_FALSE(reader.read(image(wrong), wrong.corners).ok);
+  std::vector<int> every(587);
+  for (int i = 0; i < 587; ++i) every[static_cast<std::size_t>(i)] = i;
+  const ya::CodeReading nearest = reader.read_among(image(wrong), wrong.corners, every, 16);
+  ASSERT_TRUE(nearest.ok);
+  EXPECT_EQ(nearest.hamming, 7);
+  EXPECT_FALSE(reader.read_among(image(wrong), wrong.corners, {nearest.id}, 6).ok);
+  const ya::CodeReading seven = reader.read_among(image(wrong), wrong.corners, {nearest.id}, 7);
+  EXPECT_TRUE(seven.ok);
+  EXPECT_EQ(seven.id, nearest.id);
+  EXPECT_EQ(seven.hamming, 7);
+  EXPECT_FALSE(reader.read_among(image(clean), clean.corners, {}, 16).ok);  // no candidates
+  EXPECT_THROW(reader.read_among(image(clean), clean.corners, {7}, 17), std::invalid_argument);
+}

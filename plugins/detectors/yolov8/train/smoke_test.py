@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Training smoke test (CTest runs it when /usr/bin/python3 has torch): a few optimisation
 steps of a small YOLOv8 on the handful of rendered frames in tests/data/frames must lower the
-loss, the augmentation must keep every label consistent with its image size, and the ONNX
-export of the result must give OpenCV outputs equal to PyTorch's. Never a real training."""
+loss, the augmentation must keep every label consistent with its image size, the ONNX
+export of the result must give OpenCV outputs equal to PyTorch's, and a one-class model started
+from it (train.py init_from, merge_classes) must hold its weights, the class head averaged.
+Never a real training."""
 import os
 import sys
 import tempfile
@@ -19,6 +21,7 @@ from data import Augmenter, RamDataset, collate  # noqa: E402
 from export import check_opencv, export  # noqa: E402
 from loss import YoloLoss  # noqa: E402
 from model import YOLOv8  # noqa: E402
+from train import init_weights  # noqa: E402
 
 
 def main():
@@ -65,8 +68,25 @@ def main():
         path = os.path.join(d, "smoke.onnx")
         export(model, path, w, h)
         err = check_opencv(path, model, [ds.images[0]], w, h)
-    print(f"max |OpenCV - PyTorch| {err:.2e}; {time.time() - t0:.1f} s")
+    print(f"max |OpenCV - PyTorch| {err:.2e}")
     assert err < 1e-3, err
+
+    # One class from the eight-class weights: every label class 0, the rest of the network kept.
+    merged = RamDataset([frames], "test", w, h, nkpt=4, log=lambda *_: None, merge_classes=True)
+    assert all((l[:, 0] == 0).all() for l in merged.labels)
+    assert any((l[:, 0] != 0).any() for l in ds.labels), "the fixture frames should have several classes"
+    one = YOLOv8(nc=1, width=0.125, depth=0.33, reg_max=8, nkpt=4)
+    with tempfile.TemporaryDirectory() as d:
+        ck = os.path.join(d, "eight.pt")
+        torch.save(dict(ema=model.state_dict()), ck)
+        init_weights(one, ck, log=lambda *_: None)
+    src, dst = model.state_dict(), one.state_dict()
+    for k, v in dst.items():
+        if v.shape == src[k].shape:
+            assert torch.equal(v, src[k]), k
+        else:
+            assert torch.allclose(v, src[k].mean(0, keepdim=True)), k
+    print(f"one-class start from the eight-class weights: ok; {time.time() - t0:.1f} s")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,56 @@
+#!/usr/bin/python3
+"""How many markers of the frozen generalisation set (bench/generalisation) any detector of this
+project could report with the right id: a marker counts as readable when libapriltag 3.3
+(decimate 1, all four families, 2 corrected bits) finds it with its family and id (box IoU >= 0.5),
+or when code_decode.py reads its id through its *true* corners (perfect corners, 2 bit errors).
+A detector whose ids come from decoding (libapriltag in the region, or the code through its own
+corners) cannot beat this fraction; the rest is too small, blurred, occluded or washed out to read.
+By marker side (square root of the quad's area, px).
+
+    /usr/bin/python3 readable_ceiling.py
+"""
+import os
+import sys
+
+import cv2
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(HERE))
+import apriltag_lib as A  # noqa: E402
+import code_decode as D  # noqa: E402
+import eval_generalisation as E  # noqa: E402
+
+SIDES = [0, 20, 40, 80, 1e9]
+
+
+def main():
+    images, by = E.load_gt()
+    det = A.Detector(A.FAMILIES, decimate=1.0, max_hamming=2)
+    n = n_lib = n_code = n_any = 0
+    total, readable = np.zeros(len(SIDES) - 1), np.zeros(len(SIDES) - 1)
+    for im in images:
+        grey = cv2.imread(os.path.join(E.SET, "images", "test", im), cv2.IMREAD_GRAYSCALE)
+        found = det.detect(grey)
+        for r in by.get(im, []):
+            n += 1
+            b = int(np.digitize(float(r["side_px"]), SIDES)) - 1
+            total[b] += 1
+            lib = any(f == r["family"] and i == int(r["id"]) and
+                      E.box_iou_matrix(E.boxes_of([c]), E.boxes_of([r["corners"]]))[0, 0] >= 0.5
+                      for f, i, _, _, c in found)
+            d = D.decode(grey, r["corners"], r["family"])
+            code = d["ok"] and d["id"] == int(r["id"])
+            n_lib += lib
+            n_code += code
+            n_any += lib or code
+            readable[b] += lib or code
+    print(f"{n} markers: libapriltag decimate 1 reads {n_lib / n:.3f}, the code through the true corners "
+          f"{n_code / n:.3f}, either {n_any / n:.3f}")
+    print("readable by side " + ", ".join(f"{lo:g}-{hi:g} px {k / max(t, 1):.2f} ({int(t)})"
+                                         for lo, hi, k, t in zip(SIDES, SIDES[1:], readable, total)).replace("-1e+09", "+"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,14 +1,13 @@
-# The class-agnostic YOLOv8 model (models/yolotag_agnostic.onnx: class = family, id from decoding)
-# in the sim's lab whose markers carry ids 301-308. The checkpoint's operating point here
-# (confidence 0.25, input 640x352) is the one of its tests; see docs/model.md.
+# The class-agnostic YOLOv8 model (models/yolotag_agnostic.onnx: one class, a marker of one of
+# four families; family and id from decoding) at its sidecar's operating point (448x256,
+# confidence 0.5) in the sim's lab whose markers carry ids 301-308; see docs/model.md.
 #   yolotag-run pipelines/sim_yolov8_agnostic_ids301.yaml --set source.fps=5 --set source.duration_s=12
 camera:
   calibration: config/bebop2_camera.yaml
   mount: {xyz: [0.09, 0, 0], rpy_deg: [0, 0, 0]}
 map: config/lab_wall_map_ids301.yaml
 source:   {plugin: sim, trajectory: spiral_eight, preset: paper, seed: 0}
-detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_agnostic.onnx, confidence: 0.25,
-           input_size: [640, 352], threads: 2}
+detector: {plugin: yolov8, model: ../plugins/detectors/yolov8/models/yolotag_agnostic.onnx, threads: 2}
 solver:   {plugin: epnp}
 sinks:
   - {plugin: csv, path: ../out/sim_yolov8_agnostic_ids301/poses.csv,

@@ -6,7 +6,7 @@ input:
   channels: bgr
   scale: 0.00392156862745098
   letterbox_pad: 114
-nc: 4
+nc: 1
 reg_max: 8
 nkpt: 4
 strides:
@@ -25,10 +25,7 @@ outputs:
 - kpt32
 class_agnostic: true
 names:
-- tag36h11
-- tag25h9
-- tag16h5
-- tagStandard41h12
+- marker
 families:
 - tag36h11
 - tag25h9
@@ -42,17 +39,17 @@ train:
   imgsz:
   - 448
   - 256
-  epochs: 60
+  epochs: 28
 val_metrics:
   images: 300
   targets: 1098
-  map50: 0.4373
-  map: 0.3498
-  precision: 0.7744
-  recall: 0.3033
-  corner_err_px: 11.8407
-  corner_err_p95_px: 36.2418
-  epoch: 14
-  it: 3500
-  train_hours: 1.1777
-  val_s: 20.6113
+  map50: 0.7657
+  map: 0.6
+  precision: 0.8541
+  recall: 0.6239
+  corner_err_px: 8.6981
+  corner_err_p95_px: 30.9224
+  epoch: 28
+  it: 7000
+  train_hours: 1.144
+  val_s: 3.5144

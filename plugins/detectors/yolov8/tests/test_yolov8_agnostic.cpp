@@ -1,9 +1,11 @@
-// The shipped class-agnostic model (models/yolotag_agnostic.onnx: class = family) through the
-// plugin on fixed frames rendered exactly (yolotag_tag_render): markers of ids 300-307, which no
-// map of the lab has, turned in their plane over 0-360 deg, tilted, and small. Its ids come from
-// decoding (libapriltag in the region, else the code read through the network's corners), so
-// every detection must carry a right id with its corners in the tag's own order; the recall
-// thresholds are what this checkpoint meets on these frames (docs/model.md), not the goals.
+// The shipped class-agnostic model (models/yolotag_agnostic.onnx: one class, a marker of one of
+// four families; family and id from decoding) through the plugin at its sidecar's operating
+// point (448x256, confidence 0.5) on fixed frames rendered exactly (yolotag_tag_render):
+// markers of ids 300-307, which no map of the lab has, turned in their plane over 0-360 deg,
+// tilted, and small. Its ids come from decoding (libapriltag in the region, else the code read
+// through the network's corners), so every detection must carry a right id with its corners in
+// the tag's own order; the recall thresholds are what this model meets on these frames
+// (docs/model.md) less one, not the goals.
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -27,13 +29,12 @@ using yolotag::testkit::PluginHarness;
 
 namespace {
 
-// What the shipped checkpoint (iteration 3,500) finds on these frames, less one or two: it found
-// 16 of 16, 24 of 24, 8 of 8 and 6 of 8 (tag25h9, the family it finds least often).
-constexpr int kRotatedMin = 15, kTiltedMin = 22, kSmallMin = 7, kFamilyMin = 5;
+// What the shipped model (the one-class run's iteration 7,000) finds on these frames, less one:
+// it found 16 of 16, 24 of 24, 8 of 8 and 8 of 8 (tag25h9).
+constexpr int kRotatedMin = 15, kTiltedMin = 23, kSmallMin = 7, kFamilyMin = 7;
 
-// The checkpoint's scores are low: these frames run it at a lower threshold and a larger input
-// than its sidecar's (0.5, 448x256), as docs/model.md's generalisation table does too.
-const std::string kOperatingPoint = "\nconfidence: 0.25\ninput_size: [640, 352]\nthreads: 2";
+// The sidecar's operating point (input 448x256, confidence 0.5).
+const std::string kOperatingPoint = "\nthreads: 2";
 
 const std::string kModel =
     std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/models/yolotag_agnostic.onnx";

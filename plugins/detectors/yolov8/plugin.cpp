@@ -2,9 +2,11 @@
 // markers at reduced resolution (letterboxed input); optionally each found marker's code is
 // then read at full resolution in its region (libapriltag on a crop: the hybrid design), which
 // gives the id and precise corners where it decodes. Where it does not: a model whose classes
-// are ids (the lab model) keeps the network's class and keypoints; a class-agnostic model
-// (class = family) reads the code through the homography of the network's corners and keeps
-// the marker only when a code of the family matches; its id never comes from the class.
+// are ids (the lab model) keeps the network's class and keypoints; a class-agnostic model (one
+// class per family, or one class for all its families) reads the code through the homography of
+// the network's corners (against the map's ids too, with more bit errors, when the pipeline's map
+// is of the family) and keeps the marker only when a code matches; its id never comes from the
+// class.
 // With `track: true` (map-guided tracking) the network runs on the whole frame only every
 // `full_every` frames or where the prediction is not enough (src/region_tracker.hpp); in the
 // frames between, the markers the runtime predicts are confirmed by decoding in their regions.

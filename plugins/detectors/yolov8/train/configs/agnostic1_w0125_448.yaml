@@ -17,7 +17,7 @@ width: 0.125
 depth: 0.33
 reg_max: 8
 nkpt: 4
-epochs: 32          # x 250 iterations x 16 images = 128,000 samples; the LR schedule's length
+epochs: 28          # x 250 iterations x 16 images = 112,000 samples; the LR schedule's length
 epoch_iters: 250
 batch: 16
 lr0: 0.0015

@@ -100,10 +100,11 @@ class Yolov8Detector final : public Detector {
         "bit errors accepted when reading the code through the network's corners (default: the family's, "
         "CodeReader::default_max_hamming: 2, tag16h5 1, whose 30 short codes a random pattern would match "
         "within 2 bits 25 % of the time)");
-    s.add_bool("read_map_codes", true).describe(
+    s.add_bool("read_map_codes", false).describe(
         "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
         "the family's codes is read again against the map's ids only, with up to map_code_max_hamming bit "
-        "errors (ids outside the map still come from the whole family)");
+        "errors (ids outside the map still come from the whole family). Off by default: on blurred flights "
+        "it finds more markers, but through the network's corners, and the poses got worse (docs/model.md)");
     s.add("map_code_max_hamming", ParamType::kInt).optional().range(0, 16).describe(
         "bit errors accepted when reading against the map's ids (default: CodeReader::"
         "default_max_hamming_among: never two of the map's codes within reach, random bits matching one at "

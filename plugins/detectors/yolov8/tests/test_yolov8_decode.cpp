@@ -201,11 +201,17 @@ TEST(Yolov8Decode, SidecarIsReadAndBadOnesNamed) {
   EXPECT_THROW(yv::load_model_spec(bad), std::runtime_error);
 }
 
+// A raw-layout class-agnostic sidecar (448x256, 4 keypoints) with these lines added, read back.
+yv::ModelSpec agnostic_sidecar(const std::string& file, const std::string& lines) {
+  const std::string path = testing::TempDir() + "/" + file;
+  std::ofstream(path) << "format: yolotag-raw-v1\ninput: {width: 448, height: 256}\nnkpt: 4\n"
+                         "class_agnostic: true\n"
+                      << lines;
+  return yv::load_model_spec(path);
+}
+
 TEST(Yolov8Decode, ClassAgnosticSidecarGivesTheFamilyOfEachClass) {
-  const std::string good = testing::TempDir() + "/agnostic.yaml";
-  std::ofstream(good) << "format: yolotag-raw-v1\ninput: {width: 448, height: 256}\nnc: 2\nnkpt: 4\n"
-                         "class_agnostic: true\nfamilies: [tag25h9, tag36h11]\n";
-  const yv::ModelSpec s = yv::load_model_spec(good);
+  const yv::ModelSpec s = agnostic_sidecar("agnostic.yaml", "nc: 2\nfamilies: [tag25h9, tag36h11]\n");
   EXPECT_TRUE(s.class_agnostic);
   EXPECT_EQ(s.families, (std::vector<std::string>{"tag25h9", "tag36h11"}));
   EXPECT_EQ(s.family, "tag25h9");  // no `family`: the first class's
@@ -229,10 +235,8 @@ TEST(Yolov8Decode, ClassAgnosticSidecarGivesTheFamilyOfEachClass) {
 
 TEST(Yolov8Decode, OneClassSidecarCoversEveryFamilyItLists) {
   // train.py merge_classes: class 0 is a marker of any of the families; the decode decides which
-  const std::string path = testing::TempDir() + "/agnostic1.yaml";
-  std::ofstream(path) << "format: yolotag-raw-v1\ninput: {width: 448, height: 256}\nnc: 1\nnkpt: 4\n"
-                         "class_agnostic: true\nnames: [marker]\nfamilies: [tag36h11, tag25h9, tag16h5]\n";
-  const yv::ModelSpec s = yv::load_model_spec(path);
+  const yv::ModelSpec s =
+      agnostic_sidecar("agnostic1.yaml", "nc: 1\nnames: [marker]\nfamilies: [tag36h11, tag25h9, tag16h5]\n");
   EXPECT_TRUE(s.class_agnostic);
   EXPECT_EQ(s.nc, 1);
   EXPECT_EQ(s.families, (std::vector<std::string>{"tag36h11", "tag25h9", "tag16h5"}));

@@ -212,6 +212,8 @@ def main(argv=None):
         f"{sum(len(l) for l in train.labels)} train markers, {time.time() - t0:.0f} s")
 
     model = model_from_cfg(cfg).to(memory_format=torch.channels_last)
+    if not ckpt and cfg["init_from"]:
+        init_weights(model, cfg["init_from"], log)
     log(f"model: width {cfg['width']} depth {cfg['depth']} reg_max {cfg['reg_max']} nkpt {cfg['nkpt']}, "
         f"{count_params(model) / 1e6:.3f} M parameters")
     opt = build_optimizer(model, cfg["lr0"], cfg["weight_decay"])
@@ -229,9 +231,6 @@ def main(argv=None):
         epoch, it_in_epoch, global_it = ckpt["epoch"], ckpt["it_in_epoch"], ckpt["global_it"]
         best, train_seconds = ckpt["best"], ckpt.get("train_seconds", 0.0)
         log(f"resumed at epoch {epoch} iteration {it_in_epoch}/{iters_per_epoch} (global {global_it})")
-    elif cfg["init_from"]:
-        init_weights(model, cfg["init_from"], log)
-        ema = ModelEMA(model, cfg["ema_decay"], cfg["ema_tau"])
 
     def checkpoint(tag=""):
         save_atomic(dict(cfg=cfg, model=model.state_dict(), ema=ema.ema.state_dict(), ema_updates=ema.updates,

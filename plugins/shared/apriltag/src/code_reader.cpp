@@ -61,6 +61,17 @@ cv::Vec3d fit_plane(const std::vector<cv::Point2i>& cells, const std::vector<dou
 
 double plane_at(const cv::Vec3d& p, const cv::Point2i& c) { return p[0] + p[1] * (c.x + 0.5) + p[2] * (c.y + 0.5); }
 
+// The chance that random bits lie within max_hamming of one of `ncodes` codes of `nbits` bits
+// under one of the 4 rotations: ncodes * 4 * sum_{i<=h} C(nbits, i) / 2^nbits.
+double chance_within(std::size_t ncodes, int nbits, int max_hamming) {
+  double ball = 0.0, choose = 1.0;  // sum of C(nbits, i) for i <= max_hamming
+  for (int i = 0; i <= max_hamming; ++i) {
+    ball += choose;
+    choose = choose * (nbits - i) / (i + 1);
+  }
+  return std::min(1.0, static_cast<double>(ncodes) * 4.0 * ball / std::ldexp(1.0, nbits));
+}
+
 }  // namespace
 
 double CodeReader::random_match_chance(const std::string& family, int max_hamming) {
@@ -68,13 +79,7 @@ double CodeReader::random_match_chance(const std::string& family, int max_hammin
     throw std::invalid_argument("code reading needs a square-border family; '" + family + "' is not one of " +
                                 join_names(square_border_family_names()));
   const FamilyPtr f = create_family(family);
-  const int n = static_cast<int>(f->nbits);
-  double ball = 0.0, choose = 1.0;  // sum of C(n, i) for i <= max_hamming
-  for (int i = 0; i <= max_hamming; ++i) {
-    ball += choose;
-    choose = choose * (n - i) / (i + 1);
-  }
-  return std::min(1.0, static_cast<double>(f->ncodes) * 4.0 * ball / std::ldexp(1.0, n));
+  return chance_within(f->ncodes, static_cast<int>(f->nbits), max_hamming);
 }
 
 int CodeReader::default_max_hamming(const std::string& family) {
@@ -161,14 +166,26 @@ std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<c
   return bits;
 }
 
+std::uint64_t CodeReader::word_at(const std::vector<int>& bits, int k) const {
+  std::uint64_t word = 0;  // the sampled bits read in rotation k, most significant first
+  for (int i = 0; i < nbits_; ++i)
+    word = (word << 1) | static_cast<std::uint64_t>(bits[static_cast<std::size_t>(
+                             perms_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)])]);
+  return word;
+}
+
+std::vector<int> CodeReader::in_family(const std::vector<int>& ids) const {
+  std::vector<int> out;
+  for (const int id : ids)
+    if (id >= 0 && id < static_cast<int>(codes_.size())) out.push_back(id);
+  return out;
+}
+
 void CodeReader::match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming,
                        CodeReading* out) const {
   int best_d = std::numeric_limits<int>::max(), best_i = -1, best_k = -1;
   for (int k = 0; k < 4; ++k) {
-    std::uint64_t word = 0;  // the sampled bits read in rotation k, most significant first
-    for (int i = 0; i < nbits_; ++i)
-      word = (word << 1) | static_cast<std::uint64_t>(bits[static_cast<std::size_t>(
-                               perms_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)])]);
+    const std::uint64_t word = word_at(bits, k);
     for (const int c : candidates) {
       const int d = static_cast<int>(std::bitset<64>(codes_[static_cast<std::size_t>(c)] ^ word).count());
       if (d < best_d) best_d = d, best_i = c, best_k = k;
@@ -190,19 +207,14 @@ CodeReading CodeReader::read_among(const cv::Mat& grey, const std::array<cv::Poi
                                    const std::vector<int>& ids, int max_hamming) const {
   if (max_hamming < 0 || max_hamming > 16)
     throw std::invalid_argument("max_hamming " + std::to_string(max_hamming) + " is outside 0..16");
-  std::vector<int> candidates;
-  for (const int id : ids)
-    if (id >= 0 && id < static_cast<int>(codes_.size())) candidates.push_back(id);
   CodeReading out;
   const std::vector<int> bits = sample_bits(grey, corners, &out);
-  match(bits, candidates, max_hamming, &out);
+  match(bits, in_family(ids), max_hamming, &out);
   return out;
 }
 
 int CodeReader::default_max_hamming_among(const std::vector<int>& ids) const {
-  std::vector<int> candidates;
-  for (const int id : ids)
-    if (id >= 0 && id < static_cast<int>(codes_.size())) candidates.push_back(id);
+  const std::vector<int> candidates = in_family(ids);
   if (candidates.empty()) return 0;
   // Least distance between two of the codes, or a code and its own turned copies: the bits a
   // marker of code a shows unturned, matched against every (code, rotation) but (a, 0).
@@ -213,10 +225,7 @@ int CodeReader::default_max_hamming_among(const std::vector<int>& ids) const {
       bits[static_cast<std::size_t>(perms_[0][static_cast<std::size_t>(i)])] =
           static_cast<int>((codes_[static_cast<std::size_t>(a)] >> (nbits_ - 1 - i)) & 1u);
     for (int k = 0; k < 4; ++k) {
-      std::uint64_t word = 0;
-      for (int i = 0; i < nbits_; ++i)
-        word = (word << 1) | static_cast<std::uint64_t>(bits[static_cast<std::size_t>(
-                                 perms_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)])]);
+      const std::uint64_t word = word_at(bits, k);
       for (const int c : candidates) {
         if (c == a && k == 0) continue;
         least = std::min(least, static_cast<int>(std::bitset<64>(codes_[static_cast<std::size_t>(c)] ^ word).count()));
@@ -224,15 +233,7 @@ int CodeReader::default_max_hamming_among(const std::vector<int>& ids) const {
     }
   }
   int h = 0;
-  double ball = 1.0, choose = 1.0;  // sum of C(nbits, i) for i <= h
-  for (;;) {
-    const int next = h + 1;
-    choose = choose * (nbits_ - h) / next;
-    const double chance = static_cast<double>(candidates.size()) * 4.0 * (ball + choose) / std::ldexp(1.0, nbits_);
-    if (2 * next + 1 > least || chance > 0.05 || next > 16) break;
-    ball += choose;
-    h = next;
-  }
+  while (h < 16 && 2 * (h + 1) + 1 <= least && chance_within(candidates.size(), nbits_, h + 1) <= 0.05) ++h;
   return h;
 }
 

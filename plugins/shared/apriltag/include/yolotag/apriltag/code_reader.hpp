@@ -88,6 +88,10 @@ class CodeReader {
   // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and
   // ok, id and rotation when within max_hamming and the contrast is positive.
   void match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming, CodeReading* out) const;
+  // The sampled bits read in rotation k as a code word, most significant bit first.
+  std::uint64_t word_at(const std::vector<int>& bits, int k) const;
+  // The ids that are codes of the family, in their order.
+  std::vector<int> in_family(const std::vector<int>& ids) const;
   std::vector<int> all_codes_;  // 0..ncodes-1
 };
 

@@ -80,7 +80,10 @@ class Yolov8Detector final : public Detector {
     family.optional().describe(
         "tag family of the markers (default: the sidecar's family; a class-agnostic model keeps only the "
         "detections of its class for this family)");
-    s.add_double("decode_margin", 0.3).range(0, 2).describe("the crop is the box grown by this fraction per side");
+    s.add("decode_margin", ParamType::kDouble).optional().range(0, 2).describe(
+        "the crop is the box grown by this fraction per side (default: the family's, RegionDecoder::default_margin: "
+        "0.175 past the code's reach beyond the corners; tag36h11 0.3, tagStandard41h12 0.575, whose data ring lies "
+        "outside its square)");
     s.add_double("decode_min_side", 40.0).range(8, 400).describe(
         "crops of markers smaller than this (px) are upscaled to it before decoding");
     s.add_int("decode_max_hamming", 1).range(0, 3).describe("bit errors accepted by the decoder");
@@ -215,9 +218,13 @@ class Yolov8Detector final : public Detector {
     fallback_ = p.has("fallback_confidence") ? p.get_double("fallback_confidence") : conf;
     edge_margin_ = p.get_double("edge_margin_px");
     keep_unknown_ = p.get_bool("keep_unknown_ids");
-    decode_margin_ = p.get_double("decode_margin");
     decode_min_side_ = p.get_double("decode_min_side");
     const std::string family = p.has("family") ? p.get_string("family") : spec_.family;
+    try {
+      decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
+    } catch (const std::exception& e) {
+      throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
+    }
     target_class_ = -1;
     if (spec_.class_agnostic) {
       const auto f = std::find(spec_.families.begin(), spec_.families.end(), family);

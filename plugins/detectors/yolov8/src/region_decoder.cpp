@@ -25,6 +25,10 @@ struct RegionDecoder::Impl {
 // The shared table: every family the apriltag detector takes decodes here too.
 const std::vector<std::string>& RegionDecoder::families() { return apriltag::family_names(); }
 
+double RegionDecoder::default_margin(const std::string& family) {
+  return 0.175 + apriltag::code_reach_beyond_corners(family);
+}
+
 RegionDecoder::RegionDecoder(const std::string& family, int max_hamming, double min_decision_margin)
     : impl_(std::make_unique<Impl>()) {
   impl_->family = apriltag::create_family(family);  // throws std::invalid_argument naming the known ones

@@ -9,6 +9,7 @@
 #include "corner_refine.hpp"
 #include "frames.hpp"
 #include "region_decoder.hpp"
+#include "yolotag/apriltag/tag_image.hpp"
 
 namespace yv = yolotag::yolov8;
 using namespace yolov8_test;
@@ -96,6 +97,74 @@ TEST(Yolov8RegionDecoder, DecodesEveryFullyVisibleMarkerOfAPaperFrameInItsBox) {
   }
   EXPECT_GT(tried, 10);
   EXPECT_EQ(decoded, tried);
+}
+
+// The family's tag `id` (its image, one cell of white paper around it) on a grey wall, its
+// square's corners (TL, TR, BR, BL as the tag stands upright) at `quad`; 4x4 sub-pixel rays.
+cv::Mat draw_tag(const std::string& family, int id, const std::array<cv::Point2d, 4>& quad, cv::Size size) {
+  const yolotag::apriltag::TagImage t = yolotag::apriltag::family_tag_image(family, id);
+  const float b = static_cast<float>(t.border_start), w = static_cast<float>(t.width_at_border);
+  const cv::Point2f cells[4] = {{b, b}, {b + w, b}, {b + w, b + w}, {b, b + w}};
+  cv::Point2f image[4];
+  for (int i = 0; i < 4; ++i) image[i] = cv::Point2f(static_cast<float>(quad[i].x), static_cast<float>(quad[i].y));
+  const cv::Matx33d to_cells(cv::getPerspectiveTransform(image, cells));
+  const int S = 4;
+  cv::Mat out(size, CV_8UC1);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      double sum = 0;
+      for (int sy = 0; sy < S; ++sy)
+        for (int sx = 0; sx < S; ++sx) {
+          const cv::Vec3d p = to_cells * cv::Vec3d(x - 0.5 + (sx + 0.5) / S, y - 0.5 + (sy + 0.5) / S, 1.0);
+          const double u = p[0] / p[2], v = p[1] / p[2];
+          const int cu = static_cast<int>(std::floor(u)), cv_ = static_cast<int>(std::floor(v));
+          if (cu >= 0 && cv_ >= 0 && cu < t.total_width && cv_ < t.total_width)
+            sum += t.cells.at<uchar>(cv_, cu) ? 220.0 : 25.0;
+          else if (u >= -1 && v >= -1 && u < t.total_width + 1 && v < t.total_width + 1)
+            sum += 220.0;  // the paper around the tag
+          else
+            sum += 110.0;  // the wall
+        }
+      out.at<uchar>(y, x) = cv::saturate_cast<uchar>(sum / (S * S));
+    }
+  return out;
+}
+
+TEST(Yolov8RegionDecoder, TheDefaultCropHoldsTheWholeCodeOfEveryLearnedFamily) {
+  // The network's box is the box of the square's corners; tagStandard41h12's outer data ring lies
+  // 0.2-0.4 of the square's side outside them, so its crop must reach further than tag36h11's.
+  const std::vector<std::pair<std::string, int>> tags = {
+      {"tag36h11", 300}, {"tag25h9", 17}, {"tag16h5", 5}, {"tagStandard41h12", 1500}};
+  for (const auto& [family, id] : tags) {
+    yv::RegionDecoder decoder(family, 1, 0.0);
+    for (const double side : {24.0, 48.0, 90.0}) {
+      // The square turned 20 deg about its centre, the box a little off as a network gives it.
+      const cv::Point2d c(120.5, 100.25);
+      const double a = 20.0 * CV_PI / 180.0, r = side / std::sqrt(2.0);
+      std::array<cv::Point2d, 4> quad;
+      for (int k = 0; k < 4; ++k) {
+        const double t = a - 3 * CV_PI / 4 + k * CV_PI / 2;  // TL first, clockwise on screen
+        quad[static_cast<std::size_t>(k)] = c + cv::Point2d(r * std::cos(t), r * std::sin(t));
+      }
+      const cv::Mat grey = draw_tag(family, id, quad, cv::Size(240, 200));
+      cv::Rect2d box = box_of(quad);
+      box.x += 0.05 * box.width;
+      box.y -= 0.04 * box.height;
+      const auto d = decoder.decode(grey, box, yv::RegionDecoder::default_margin(family), 40.0);
+      ASSERT_TRUE(d.has_value()) << family << " side " << side;
+      EXPECT_EQ(d->id, id) << family << " side " << side;
+      double err = 0;  // each decoded corner to the nearest drawn one (the order is the decoder's)
+      for (const cv::Point2d& p : d->corners) {
+        double best = 1e9;
+        for (const cv::Point2d& q : quad) best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
+        err += best / 4;
+      }
+      EXPECT_LT(err, 0.5) << family << " side " << side;
+    }
+  }
+  EXPECT_DOUBLE_EQ(yv::RegionDecoder::default_margin("tag36h11"), 0.3);
+  EXPECT_DOUBLE_EQ(yv::RegionDecoder::default_margin("tagStandard41h12"), 0.575);
+  EXPECT_THROW(yv::RegionDecoder::default_margin("tag99h1"), std::invalid_argument);
 }
 
 TEST(Yolov8RegionDecoder, FindsNothingWhereThereIsNoMarker) {

@@ -75,4 +75,9 @@ FamilyPtr create_family(const std::string& name) {
                               join_names(family_names()) + ")");
 }
 
+double code_reach_beyond_corners(const std::string& family) {
+  const FamilyPtr f = create_family(family);
+  return static_cast<double>(f->total_width - f->width_at_border) / 2.0 / f->width_at_border;
+}
+
 }  // namespace yolotag::apriltag

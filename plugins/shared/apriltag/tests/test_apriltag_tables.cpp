@@ -38,6 +38,21 @@ TEST(Families, UnknownNameListsTheKnownOnes) {
   }
 }
 
+TEST(Families, TheCodeReachesPastTheCornersByTheCellsOutsideTheSquare) {
+  // tag36h11: 10 cells across, its square 8 (one white ring outside); tagStandard41h12: 9
+  // across, its square 5 (a black ring and the outer data ring outside).
+  EXPECT_DOUBLE_EQ(code_reach_beyond_corners("tag36h11"), 1.0 / 8);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_corners("tag25h9"), 1.0 / 7);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_corners("tag16h5"), 1.0 / 6);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_corners("tagStandard41h12"), 2.0 / 5);
+  for (const std::string& name : family_names()) {
+    const FamilyPtr f = create_family(name);
+    EXPECT_DOUBLE_EQ(code_reach_beyond_corners(name) * 2 * f->width_at_border + f->width_at_border, f->total_width)
+        << name;
+  }
+  EXPECT_THROW(code_reach_beyond_corners("tag36h12"), std::invalid_argument);
+}
+
 TEST(TagImage, SquareBorderFamiliesHaveTheirBlackSquareWhereTheImageSaysSo) {
   for (const std::string& name : square_border_family_names()) {
     const TagImage t = family_tag_image(name, 0);

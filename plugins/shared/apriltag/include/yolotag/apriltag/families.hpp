@@ -33,6 +33,13 @@ using FamilyPtr = std::unique_ptr<apriltag_family_t, FamilyDeleter>;
 // Throws std::invalid_argument listing the known names for an unknown one.
 FamilyPtr create_family(const std::string& name);
 
+// How far the family's printed code reaches past the square whose corners a detection gives, on
+// each side, as a fraction of that square's side: (total_width - width_at_border) / 2 cells of
+// width_at_border. tag36h11 0.125 (its white ring), tagStandard41h12 0.4 (a black ring and the
+// outer data ring lie outside its square). A crop around a detected square must reach past this
+// for libapriltag to read the code. Throws like create_family.
+double code_reach_beyond_corners(const std::string& family);
+
 // "a, b, c": for error messages that list what is supported.
 std::string join_names(const std::vector<std::string>& names);
 

@@ -77,6 +77,7 @@ class AprilTagDetector final : public Detector {
                                  "projects the map's markers into the image)");
     family_name_ = params.get_string("family");
     family_ = create_family(family_name_);
+    region_reach_ = reach_past_region(family_name_);
     detector_.reset(apriltag_detector_create());
     max_hamming_ = static_cast<int>(params.get_int("max_hamming"));
     apriltag_detector_add_family_bits(detector_.get(), family_.get(), max_hamming_);
@@ -102,7 +103,7 @@ class AprilTagDetector final : public Detector {
     }
     // Each crop at full resolution; a decode counts only where the prediction expects it.
     std::map<int, Detection> found;
-    for (const cv::Rect& r : search_regions(prediction)) {
+    for (const cv::Rect& r : search_regions(prediction, region_reach_, gray.size())) {
       for (Detection& d : search(gray(r), r.tl(), 1.0)) {
         if (!agrees_with_prediction(d.id, d.corners, prediction)) {
           ++counts_.dropped;
@@ -200,6 +201,7 @@ class AprilTagDetector final : public Detector {
  private:
   std::string stage_ = "detector";
   std::string family_name_;
+  double region_reach_ = 0.0;  // track: how much further than the predicted regions the code reaches
   // Declared before detector_ so that it is destroyed after it.
   FamilyPtr family_;
   std::unique_ptr<apriltag_detector_t, DetectorDeleter> detector_;

@@ -1,11 +1,30 @@
 #include "region_search.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "yolotag/apriltag/families.hpp"
+
 namespace yolotag::apriltag {
 
-std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction) {
+double reach_past_region(const std::string& family) {
+  return std::max(0.0, code_reach_beyond_corners(family) - code_reach_beyond_corners("tag36h11"));
+}
+
+std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction, double reach, cv::Size image) {
   std::vector<cv::Rect> regions;
-  for (const auto& m : prediction.markers)
-    if (m.region.area() > 0) regions.push_back(m.region);
+  for (const auto& m : prediction.markers) {
+    if (m.region.area() <= 0) continue;
+    cv::Rect r = m.region;
+    if (reach > 0) {
+      double x0 = m.corners[0].x, x1 = x0, y0 = m.corners[0].y, y1 = y0;
+      for (const cv::Point2d& c : m.corners)
+        x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+      const int grow = static_cast<int>(std::ceil(reach * std::max(x1 - x0, y1 - y0)));
+      r = cv::Rect(r.x - grow, r.y - grow, r.width + 2 * grow, r.height + 2 * grow) & cv::Rect(cv::Point(0, 0), image);
+    }
+    if (r.area() > 0) regions.push_back(r);
+  }
   // Merge until no two overlap (a merged box may reach a third one).
   for (bool merged = true; merged;) {
     merged = false;

@@ -143,6 +143,48 @@ TEST(AprilTagTracking, TrackNeedsTheCameraAndTheMap) {
   }
 }
 
+TEST(AprilTagTracking, ATagStandard41h12InATightPredictedRegionIsFound) {
+  // tagStandard41h12's outer data ring lies up to 2/5 of the square's side outside it, past the
+  // quiet zone the prediction's region holds (1/4, enough for tag36h11's 1/8): the detector
+  // searches that much further. A pose known to a tenth of a millimetre gives regions barely
+  // larger than the square and its quiet zone.
+  const CameraModel camera = bebop();
+  const LandmarkMap map({Scene::landmark(1500)});
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  world_from_camera.translation() = Eigen::Vector3d(0.1, 0.05, 1.0);
+  Frame frame;
+  frame.image = apriltag::TagRenderer(camera).render(map, "tagStandard41h12", world_from_camera);
+  MotionState motion;
+  motion.pose.valid = true;
+  motion.pose.world_from_body = world_from_camera;
+  PredictionOptions tight;
+  tight.position_sigma = 1e-4;
+  tight.angle_sigma = 1e-4;
+  tight.margin_px = 1.0;
+  const MarkerPrediction p = predict_markers(motion, 0.0, camera, map, Eigen::Isometry3d::Identity(), tight);
+  ASSERT_EQ(p.markers.size(), 1u);
+  ASSERT_FALSE(p.full_search);
+
+  HarnessOptions o;
+  o.camera = std::make_shared<CameraModel>(camera);
+  o.map = std::make_shared<LandmarkMap>(map);
+  PluginHarness h("plugin: apriltag\nfamily: tagStandard41h12\ndecimate: 1\ntrack: true\ntrack_full_on_miss: false",
+                  PluginKind::kDetector, o);
+  const auto found = tracked(h, frame, p);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, 1500);
+  // Its region alone cuts the code: libapriltag in that crop finds nothing.
+  const cv::Mat grey = frame.image;
+  PluginHarness plain("plugin: apriltag\nfamily: tagStandard41h12\ndecimate: 1", PluginKind::kDetector, o);
+  Frame cut;
+  cut.image = cv::Mat(grey.size(), grey.type(), cv::Scalar(110));
+  grey(p.markers[0].region).copyTo(cut.image(p.markers[0].region));
+  EXPECT_TRUE(plain.detect(cut).empty());
+  EXPECT_DOUBLE_EQ(apriltag::reach_past_region("tag36h11"), 0.0);
+  EXPECT_DOUBLE_EQ(apriltag::reach_past_region("tagStandard41h12"), 0.4 - 0.125);
+}
+
 TEST(AprilTagTracking, SearchRegionsMergeOverlappingRegions) {
   MarkerPrediction p;
   p.full_search = false;
@@ -154,11 +196,11 @@ TEST(AprilTagTracking, SearchRegionsMergeOverlappingRegions) {
     p.markers.push_back(m);
   }
   // 1 and 3 overlap; their union reaches 4, whose union reaches 2: one crop.
-  const auto regions = apriltag::search_regions(p);
+  const auto regions = apriltag::search_regions(p, 0.0, cv::Size(856, 480));
   ASSERT_EQ(regions.size(), 1u);
   EXPECT_EQ(regions[0], cv::Rect(0, 0, 60, 60));
   p.markers.pop_back();
-  EXPECT_EQ(apriltag::search_regions(p).size(), 2u);
+  EXPECT_EQ(apriltag::search_regions(p, 0.0, cv::Size(856, 480)).size(), 2u);
 }
 
 // ---- a simulated flight through the whole runtime ------------------------------------------

@@ -109,7 +109,8 @@ def remove_identity(model):
 def load_model(ckpt_path):
     ck = torch.load(ckpt_path, map_location="cpu")
     cfg = ck["cfg"]
-    m = YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"])
+    m = YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"],
+               act=cfg.get("act", "silu"))  # checkpoints from before `act` are SiLU
     m.load_state_dict(ck["ema"] if "ema" in ck else ck["model"])
     m.eval()
     return m, cfg, ck.get("metrics")
@@ -153,7 +154,8 @@ def write_sidecar(path, model, cfg, w, h, conf, metrics, fmt="yolotag-raw-v1"):
         side.update(ids=ids, names=[f"tag36h11_{i}" for i in ids], family="tag36h11")
     side.update(
         conf=conf,
-        train=dict(width=cfg["width"], depth=cfg["depth"], imgsz=cfg["imgsz"], epochs=cfg["epochs"]),
+        train=dict(width=cfg["width"], depth=cfg["depth"], act=cfg.get("act", "silu"), imgsz=cfg["imgsz"],
+                   epochs=cfg["epochs"]),
     )
     if metrics:
         side["val_metrics"] = {k: (round(v, 4) if isinstance(v, float) else v) for k, v in metrics.items()}

@@ -22,7 +22,7 @@ def make_divisible(x, divisor=8):
 
 
 class Conv(nn.Module):
-    """Conv2d + BatchNorm + SiLU."""
+    """Conv2d + BatchNorm + SiLU (YOLOv8's; the model may swap it, see ACTIVATIONS)."""
 
     def __init__(self, c1, c2, k=1, s=1, p=None, g=1):
         super().__init__()
@@ -109,11 +109,18 @@ class Head(nn.Module):
         return out
 
 
+# Activations a Conv can have. OpenCV 4.6 runs SiLU as a Sigmoid (one expf per value) and a Mul,
+# a quarter of this network's CPU time; it fuses ReLU into the convolution.
+ACTIVATIONS = {"silu": nn.SiLU, "relu": nn.ReLU}
+
+
 class YOLOv8(nn.Module):
-    def __init__(self, nc=8, width=0.25, depth=0.33, max_channels=1024, reg_max=16, nkpt=4):
+    def __init__(self, nc=8, width=0.25, depth=0.33, max_channels=1024, reg_max=16, nkpt=4, act="silu"):
         super().__init__()
+        if act not in ACTIVATIONS:
+            raise ValueError(f"act '{act}' is none of {sorted(ACTIVATIONS)}")
         self.nc, self.reg_max, self.nkpt = nc, reg_max, nkpt
-        self.width, self.depth = width, depth
+        self.width, self.depth, self.act = width, depth, act
 
         def ch(c):
             return make_divisible(min(c, max_channels) * width, 8)
@@ -142,6 +149,9 @@ class YOLOv8(nn.Module):
         self.head = Head(nc, (c3, c4, c5), reg_max, nkpt)
         self.strides = self.head.strides
         self.head.init_bias()
+        for m in self.modules():
+            if isinstance(m, Conv):
+                m.act = ACTIVATIONS[act]()
 
     def forward(self, x):
         x = self.b2(self.b1(self.b0(x)))

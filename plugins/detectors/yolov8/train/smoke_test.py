@@ -3,7 +3,8 @@
 steps of a small YOLOv8 on the handful of rendered frames in tests/data/frames must lower the
 loss, the augmentation must keep every label consistent with its image size, the ONNX
 export of the result must give OpenCV outputs equal to PyTorch's, and a one-class model started
-from it (train.py init_from, merge_classes) must hold its weights, the class head averaged.
+from it (train.py init_from, merge_classes) must hold its weights, the class head averaged, and
+the ReLU variant (act: relu) must load those weights and export with its ReLUs fused by OpenCV.
 Never a real training."""
 import os
 import sys
@@ -86,7 +87,28 @@ def main():
             assert torch.equal(v, src[k]), k
         else:
             assert torch.allclose(v, src[k].mean(0, keepdim=True)), k
-    print(f"one-class start from the eight-class weights: ok; {time.time() - t0:.1f} s")
+    print(f"one-class start from the eight-class weights: ok")
+
+    # ReLU instead of SiLU (act: relu): the SiLU weights load as they are (activations have none),
+    # and OpenCV runs the export with the ReLUs fused, no Sigmoid left, as PyTorch does.
+    import cv2
+    relu = YOLOv8(nc=1, width=0.125, depth=0.33, reg_max=8, nkpt=4, act="relu")
+    relu.load_state_dict(one.state_dict())
+    relu.eval()
+    assert not any(isinstance(m, torch.nn.SiLU) for m in relu.modules())
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "relu.onnx")
+        export(relu, path, w, h)
+        err = check_opencv(path, relu, [merged.images[0]], w, h)
+        types = cv2.dnn.readNetFromONNX(path).getLayerTypes()
+    assert err < 1e-3, err
+    assert "ReLU" in types and "Sigmoid" not in types, types
+    try:
+        YOLOv8(nc=1, act="gelu")
+        raise AssertionError("an unknown activation was accepted")
+    except ValueError as e:
+        assert "gelu" in str(e) and "relu" in str(e), e
+    print(f"relu variant: max |OpenCV - PyTorch| {err:.2e}; {time.time() - t0:.1f} s")
 
 
 if __name__ == "__main__":

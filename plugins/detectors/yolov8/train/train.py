@@ -55,6 +55,9 @@ DEFAULTS = dict(
     # init_from: a checkpoint whose EMA weights start this run (a fresh optimizer and schedule);
     # a class head of another width starts from the mean of that checkpoint's class channels
     init_from=None,
+    # act: the convolutions' activation (model.ACTIVATIONS): silu (YOLOv8's) or relu (fused by
+    # OpenCV DNN, ~30 % less inference time); init_from weights of another activation fine-tune
+    act="silu",
     aug=dict(mosaic=0.5, affine=0.8, degrees=5.0, translate=0.1, scale=[0.7, 1.4], shear=2.0, perspective=0.0003,
              hsv=0.8, blur=0.3, noise=0.3),
     loss=dict(box=7.5, cls=0.5, dfl=1.5, pose=12.0, kobj=1.0),
@@ -135,7 +138,8 @@ def save_atomic(obj, path):
 
 
 def model_from_cfg(cfg):
-    return YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"])
+    return YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"],
+                  act=cfg.get("act", "silu"))
 
 
 def init_weights(model, path, log):

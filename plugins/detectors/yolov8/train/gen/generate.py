@@ -53,6 +53,9 @@ PROFILES = {
         occlusion_p=0.15, occlusion_frac=(0.05, 0.3), contrast=(0.25, 1.0),
     ),
 }
+# More tagStandard41h12, the family the one-class model found least (docs/model.md): training
+# chunks 12000 on of the second one-class run (configs/agnostic2_w0125_448.yaml).
+PROFILES["train_41h12"] = dict(PROFILES["train"], family_weights=[0.25, 0.15, 0.15, 0.45])
 # The frozen generalisation set: other backgrounds (held-out pool), other camera, other mix.
 PROFILES["generalisation"] = dict(
     PROFILES["train"], size=(640, 360), family_weights=[0.4, 0.2, 0.2, 0.2], markers=(1, 6), marker_px=(10, 300),

@@ -36,20 +36,21 @@ conf: 0.5
 train:
   width: 0.125
   depth: 0.33
+  act: relu
   imgsz:
   - 448
   - 256
-  epochs: 28
+  epochs: 16
 val_metrics:
   images: 300
   targets: 1098
-  map50: 0.7657
-  map: 0.6
-  precision: 0.8541
-  recall: 0.6239
-  corner_err_px: 8.6981
-  corner_err_p95_px: 30.9224
-  epoch: 28
-  it: 7000
-  train_hours: 1.144
-  val_s: 3.5144
+  map50: 0.7779
+  map: 0.6191
+  precision: 0.868
+  recall: 0.623
+  corner_err_px: 8.1063
+  corner_err_p95_px: 28.207
+  epoch: 15
+  it: 3750
+  train_hours: 0.4392
+  val_s: 2.1409

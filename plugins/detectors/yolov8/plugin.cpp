@@ -82,8 +82,8 @@ class Yolov8Detector final : public Detector {
         "detections of its class for this family)");
     s.add("decode_margin", ParamType::kDouble).optional().range(0, 2).describe(
         "the crop is the box grown by this fraction per side (default: the family's, RegionDecoder::default_margin: "
-        "0.175 past the code's reach beyond the corners; tag36h11 0.3, tagStandard41h12 0.575, whose data ring lies "
-        "outside its square)");
+        "tag36h11 0.3, grown by how much further the family's code reaches past its corners; tagStandard41h12 "
+        "0.575, whose data ring lies outside its square)");
     s.add_double("decode_min_side", 40.0).range(8, 400).describe(
         "crops of markers smaller than this (px) are upscaled to it before decoding");
     s.add_int("decode_max_hamming", 1).range(0, 3).describe("bit errors accepted by the decoder");

@@ -7,9 +7,7 @@
 
 namespace yolotag::apriltag {
 
-double reach_past_region(const std::string& family) {
-  return std::max(0.0, code_reach_beyond_corners(family) - code_reach_beyond_corners("tag36h11"));
-}
+double reach_past_region(const std::string& family) { return code_reach_beyond_tag36h11(family); }
 
 std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction, double reach, cv::Size image) {
   std::vector<cv::Rect> regions;

@@ -26,7 +26,7 @@ struct RegionDecoder::Impl {
 const std::vector<std::string>& RegionDecoder::families() { return apriltag::family_names(); }
 
 double RegionDecoder::default_margin(const std::string& family) {
-  return 0.175 + apriltag::code_reach_beyond_corners(family);
+  return 0.3 + apriltag::code_reach_beyond_tag36h11(family);
 }
 
 RegionDecoder::RegionDecoder(const std::string& family, int max_hamming, double min_decision_margin)

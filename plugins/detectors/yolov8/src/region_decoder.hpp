@@ -37,8 +37,8 @@ class RegionDecoder {
 
   static const std::vector<std::string>& families();
 
-  // The crop margin when a pipeline gives none: 0.175 of the box past the reach of the family's
-  // code beyond its corners (apriltag::code_reach_beyond_corners): tag36h11 0.3, tag25h9 0.32,
+  // The crop margin when a pipeline gives none: tag36h11's 0.3, grown by how much further the
+  // family's code reaches past its corners (apriltag::code_reach_beyond_tag36h11): tag25h9 0.32,
   // tag16h5 0.34, tagStandard41h12 0.575, whose outer data ring a 0.3 crop cuts through (its
   // bit centres lie 0.3 of the square's side outside it). Throws like the constructor.
   static double default_margin(const std::string& family);

@@ -1,5 +1,6 @@
 #include "yolotag/apriltag/families.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 extern "C" {
@@ -78,6 +79,10 @@ FamilyPtr create_family(const std::string& name) {
 double code_reach_beyond_corners(const std::string& family) {
   const FamilyPtr f = create_family(family);
   return static_cast<double>(f->total_width - f->width_at_border) / 2.0 / f->width_at_border;
+}
+
+double code_reach_beyond_tag36h11(const std::string& family) {
+  return std::max(0.0, code_reach_beyond_corners(family) - code_reach_beyond_corners("tag36h11"));
 }
 
 }  // namespace yolotag::apriltag

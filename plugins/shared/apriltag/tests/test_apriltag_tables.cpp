@@ -51,6 +51,9 @@ TEST(Families, TheCodeReachesPastTheCornersByTheCellsOutsideTheSquare) {
         << name;
   }
   EXPECT_THROW(code_reach_beyond_corners("tag36h12"), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_tag36h11("tag36h11"), 0.0);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_tag36h11("tagStandard41h12"), 2.0 / 5 - 1.0 / 8);
+  EXPECT_DOUBLE_EQ(code_reach_beyond_tag36h11("tag36h10"), 0.0);
 }
 
 TEST(TagImage, SquareBorderFamiliesHaveTheirBlackSquareWhereTheImageSaysSo) {

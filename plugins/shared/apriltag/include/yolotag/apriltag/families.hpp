@@ -40,6 +40,10 @@ FamilyPtr create_family(const std::string& name);
 // for libapriltag to read the code. Throws like create_family.
 double code_reach_beyond_corners(const std::string& family);
 
+// How much further than tag36h11's the family's code reaches past its corners (0 where it reaches
+// no further; tagStandard41h12 0.275): the crops and regions sized for tag36h11 grow by this.
+double code_reach_beyond_tag36h11(const std::string& family);
+
 // "a, b, c": for error messages that list what is supported.
 std::string join_names(const std::vector<std::string>& names);
 

@@ -2,7 +2,7 @@
 # its core (src/) holds the tracking mode's rules (which crops, which decodes it accepts).
 yolotag_add_plugin(apriltag detector
   CORE_SOURCES src/region_search.cpp
-  LIBRARIES yolotag_apriltag opencv_imgproc
+  LIBRARIES yolotag_apriltag yolotag_common opencv_imgproc
   TESTS tests/test_apriltag_detector.cpp tests/test_apriltag_tracking.cpp
   TEST_LIBRARIES yolotag_tag_render yolotag_eval
   TEST_PLUGINS yolotag_source_sim yolotag_solver_pnp yolotag_filter_kalman yolotag_sink_csv)

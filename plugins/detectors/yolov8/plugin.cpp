@@ -220,11 +220,6 @@ class Yolov8Detector final : public Detector {
     keep_unknown_ = p.get_bool("keep_unknown_ids");
     decode_min_side_ = p.get_double("decode_min_side");
     const std::string family = p.has("family") ? p.get_string("family") : spec_.family;
-    try {
-      decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
-    } catch (const std::exception& e) {
-      throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
-    }
     target_class_ = -1;
     if (spec_.class_agnostic) {
       const auto f = std::find(spec_.families.begin(), spec_.families.end(), family);
@@ -243,6 +238,7 @@ class Yolov8Detector final : public Detector {
     decoder_.reset();
     code_reader_.reset();
     try {
+      decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
       if (p.get_bool("decode"))
         decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
       if (spec_.class_agnostic && p.get_bool("read_code"))

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "yolotag/apriltag/families.hpp"
+#include "yolotag/common/box.hpp"
 
 namespace yolotag::apriltag {
 
@@ -15,10 +16,8 @@ std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction, double 
     if (m.region.area() <= 0) continue;
     cv::Rect r = m.region;
     if (reach > 0) {
-      double x0 = m.corners[0].x, x1 = x0, y0 = m.corners[0].y, y1 = y0;
-      for (const cv::Point2d& c : m.corners)
-        x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
-      const int grow = static_cast<int>(std::ceil(reach * std::max(x1 - x0, y1 - y0)));
+      const cv::Rect2d square = common::box_of(m.corners);
+      const int grow = static_cast<int>(std::ceil(reach * std::max(square.width, square.height)));
       r = cv::Rect(r.x - grow, r.y - grow, r.width + 2 * grow, r.height + 2 * grow) & cv::Rect(cv::Point(0, 0), image);
     }
     if (r.area() > 0) regions.push_back(r);

@@ -16,28 +16,31 @@ using namespace yolov8_test;
 
 namespace {
 
-// A dark square on a light background, point-sampled 8x8 per pixel and averaged, so that its
-// edges sit exactly where the corners say (OpenCV pixel convention; corners clockwise on
-// screen: TL, TR, BR, BL).
-cv::Mat draw_square(const std::array<cv::Point2d, 4>& c, cv::Size size) {
-  const int S = 8;
+// Each pixel the mean of `grey_at` over S x S sub-pixel points (OpenCV pixel convention: pixel
+// centres at integers), so that drawn edges sit exactly where the geometry says.
+template <class GreyAt>
+cv::Mat supersampled(cv::Size size, int S, GreyAt grey_at) {
   cv::Mat out(size, CV_8UC1);
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
-      int inside = 0;
+      double sum = 0;
       for (int sy = 0; sy < S; ++sy)
-        for (int sx = 0; sx < S; ++sx) {
-          const cv::Point2d p(x - 0.5 + (sx + 0.5) / S, y - 0.5 + (sy + 0.5) / S);
-          bool in = true;
-          for (int k = 0; k < 4 && in; ++k) {
-            const cv::Point2d e = c[(k + 1) % 4] - c[k], q = p - c[k];
-            in = e.x * q.y - e.y * q.x >= 0;  // right of each edge in image coordinates (y down)
-          }
-          inside += in;
-        }
-      out.at<uchar>(y, x) = cv::saturate_cast<uchar>(210.0 - 180.0 * inside / (S * S));
+        for (int sx = 0; sx < S; ++sx) sum += grey_at(cv::Point2d(x - 0.5 + (sx + 0.5) / S, y - 0.5 + (sy + 0.5) / S));
+      out.at<uchar>(y, x) = cv::saturate_cast<uchar>(sum / (S * S));
     }
   return out;
+}
+
+// A dark square on a light background, 8x8 points per pixel (corners clockwise on screen: TL,
+// TR, BR, BL).
+cv::Mat draw_square(const std::array<cv::Point2d, 4>& c, cv::Size size) {
+  return supersampled(size, 8, [&](const cv::Point2d& p) {
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point2d e = c[(k + 1) % 4] - c[k], q = p - c[k];
+      if (e.x * q.y - e.y * q.x < 0) return 210.0;  // left of an edge in image coordinates (y down): outside
+    }
+    return 30.0;
+  });
 }
 
 TEST(Yolov8Refine, RecoversTheEdgesOfATiltedSquareToATenthOfAPixel) {
@@ -108,26 +111,14 @@ cv::Mat draw_tag(const std::string& family, int id, const std::array<cv::Point2d
   cv::Point2f image[4];
   for (int i = 0; i < 4; ++i) image[i] = cv::Point2f(static_cast<float>(quad[i].x), static_cast<float>(quad[i].y));
   const cv::Matx33d to_cells(cv::getPerspectiveTransform(image, cells));
-  const int S = 4;
-  cv::Mat out(size, CV_8UC1);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      double sum = 0;
-      for (int sy = 0; sy < S; ++sy)
-        for (int sx = 0; sx < S; ++sx) {
-          const cv::Vec3d p = to_cells * cv::Vec3d(x - 0.5 + (sx + 0.5) / S, y - 0.5 + (sy + 0.5) / S, 1.0);
-          const double u = p[0] / p[2], v = p[1] / p[2];
-          const int cu = static_cast<int>(std::floor(u)), cv_ = static_cast<int>(std::floor(v));
-          if (cu >= 0 && cv_ >= 0 && cu < t.total_width && cv_ < t.total_width)
-            sum += t.cells.at<uchar>(cv_, cu) ? 220.0 : 25.0;
-          else if (u >= -1 && v >= -1 && u < t.total_width + 1 && v < t.total_width + 1)
-            sum += 220.0;  // the paper around the tag
-          else
-            sum += 110.0;  // the wall
-        }
-      out.at<uchar>(y, x) = cv::saturate_cast<uchar>(sum / (S * S));
-    }
-  return out;
+  return supersampled(size, 4, [&](const cv::Point2d& px) {
+    const cv::Vec3d p = to_cells * cv::Vec3d(px.x, px.y, 1.0);
+    const double u = p[0] / p[2], v = p[1] / p[2];
+    const int cu = static_cast<int>(std::floor(u)), cv_ = static_cast<int>(std::floor(v));
+    if (cu >= 0 && cv_ >= 0 && cu < t.total_width && cv_ < t.total_width) return t.cells.at<uchar>(cv_, cu) ? 220.0 : 25.0;
+    if (u >= -1 && v >= -1 && u < t.total_width + 1 && v < t.total_width + 1) return 220.0;  // the paper around the tag
+    return 110.0;                                                                              // the wall
+  });
 }
 
 TEST(Yolov8RegionDecoder, TheDefaultCropHoldsTheWholeCodeOfEveryLearnedFamily) {

@@ -24,7 +24,7 @@ import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from data import letterbox  # noqa: E402
-from model import ExportWrapper, YOLOv8, make_anchors  # noqa: E402
+from model import ExportWrapper, make_anchors, model_from_cfg  # noqa: E402
 
 
 class UltralyticsLayout(torch.nn.Module):
@@ -109,8 +109,7 @@ def remove_identity(model):
 def load_model(ckpt_path):
     ck = torch.load(ckpt_path, map_location="cpu")
     cfg = ck["cfg"]
-    m = YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"],
-               act=cfg.get("act", "silu"))  # checkpoints from before `act` are SiLU
+    m = model_from_cfg(cfg)
     m.load_state_dict(ck["ema"] if "ema" in ck else ck["model"])
     m.eval()
     return m, cfg, ck.get("metrics")

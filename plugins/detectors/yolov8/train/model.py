@@ -165,6 +165,13 @@ class YOLOv8(nn.Module):
         return self.head([h15, h18, h21])
 
 
+def model_from_cfg(cfg):
+    """The network a training config (or a checkpoint's) describes; configs from before `act`
+    are SiLU."""
+    return YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"],
+                  act=cfg.get("act", "silu"))
+
+
 def make_anchors(feats_hw, strides, device=None, dtype=torch.float32):
     """Cell centres (grid units, +0.5) of every level, concatenated, and their strides."""
     points, stride_t = [], []

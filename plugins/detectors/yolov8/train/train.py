@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from data import Augmenter, RamDataset, collate  # noqa: E402
 from evaluate import evaluate  # noqa: E402
 from loss import YoloLoss  # noqa: E402
-from model import YOLOv8, count_params  # noqa: E402
+from model import count_params, model_from_cfg  # noqa: E402
 
 DEFAULTS = dict(
     data=[], val_data=None, imgsz=[448, 256], nc=8, ids=None, width=0.125, depth=0.33, reg_max=16, nkpt=4,
@@ -135,11 +135,6 @@ def save_atomic(obj, path):
     tmp = path + ".tmp"
     torch.save(obj, tmp)
     os.replace(tmp, path)
-
-
-def model_from_cfg(cfg):
-    return YOLOv8(nc=cfg["nc"], width=cfg["width"], depth=cfg["depth"], reg_max=cfg["reg_max"], nkpt=cfg["nkpt"],
-                  act=cfg.get("act", "silu"))
 
 
 def init_weights(model, path, log):

@@ -108,7 +108,18 @@ def main():
         raise AssertionError("an unknown activation was accepted")
     except ValueError as e:
         assert "gelu" in str(e) and "relu" in str(e), e
-    print(f"relu variant: max |OpenCV - PyTorch| {err:.2e}; {time.time() - t0:.1f} s")
+    # A typo in a config override or an unknown activation stops train.py before it loads data.
+    from train import load_config
+    cfg_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "configs", "agnostic3_relu_w0125_448.yaml")
+    assert load_config(cfg_path, ["act=silu"])["act"] == "silu"
+    for bad, words in ((["actt=relu"], ["actt", "unknown"]), (["act=relus"], ["relus", "relu", "silu"]),
+                       (["act"], ["KEY=VALUE"])):
+        try:
+            load_config(cfg_path, bad)
+            raise AssertionError(f"{bad} was accepted")
+        except SystemExit as e:
+            assert all(w in str(e) for w in words), e
+    print(f"relu variant: max |OpenCV - PyTorch| {err:.2e}; config checks ok; {time.time() - t0:.1f} s")
 
 
 if __name__ == "__main__":

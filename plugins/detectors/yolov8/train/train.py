@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from data import Augmenter, RamDataset, collate  # noqa: E402
 from evaluate import evaluate  # noqa: E402
 from loss import YoloLoss  # noqa: E402
-from model import count_params, model_from_cfg  # noqa: E402
+from model import ACTIVATIONS, count_params, model_from_cfg  # noqa: E402
 
 DEFAULTS = dict(
     data=[], val_data=None, imgsz=[448, 256], nc=8, ids=None, width=0.125, depth=0.33, reg_max=16, nkpt=4,
@@ -87,8 +87,15 @@ def load_config(path, overrides):
         if cfg["init_from"] and not os.path.isabs(cfg["init_from"]):
             cfg["init_from"] = os.path.normpath(os.path.join(base, cfg["init_from"]))
     for o in overrides:
-        k, v = o.split("=", 1)
+        k, eq, v = o.partition("=")
+        if not eq:
+            raise SystemExit(f"--set {o}: expected KEY=VALUE")
+        if k not in cfg:
+            raise SystemExit(f"--set {o}: unknown key '{k}' (known: {', '.join(sorted(cfg))})")
         cfg[k] = yaml.safe_load(v)
+    # Checked here, before minutes of loading data, not when the network is built.
+    if cfg["act"] not in ACTIVATIONS:
+        raise SystemExit(f"{path or 'config'}: act '{cfg['act']}' is none of {sorted(ACTIVATIONS)}")
     return cfg
 
 

@@ -86,17 +86,24 @@ def load_config(path, overrides):
                             for d in cfg["data_glob"]]
         if cfg["init_from"] and not os.path.isabs(cfg["init_from"]):
             cfg["init_from"] = os.path.normpath(os.path.join(base, cfg["init_from"]))
+    apply_overrides(cfg, overrides)
+    return cfg
+
+
+def apply_overrides(cfg, overrides):
+    """--set KEY=YAML onto a config (a new run's, or a checkpoint's on resume), each key checked;
+    the activation too, before minutes of loading data rather than when the network is built."""
+    known = set(cfg) | set(DEFAULTS)
     for o in overrides:
         k, eq, v = o.partition("=")
         if not eq:
             raise SystemExit(f"--set {o}: expected KEY=VALUE")
-        if k not in cfg:
-            raise SystemExit(f"--set {o}: unknown key '{k}' (known: {', '.join(sorted(cfg))})")
+        if k not in known:
+            raise SystemExit(f"--set {o}: unknown key '{k}' (known: {', '.join(sorted(known))})")
         cfg[k] = yaml.safe_load(v)
-    # Checked here, before minutes of loading data, not when the network is built.
-    if cfg["act"] not in ACTIVATIONS:
-        raise SystemExit(f"{path or 'config'}: act '{cfg['act']}' is none of {sorted(ACTIVATIONS)}")
-    return cfg
+    act = cfg.get("act", "silu")
+    if act not in ACTIVATIONS:
+        raise SystemExit(f"act '{act}' is none of {sorted(ACTIVATIONS)}")
 
 
 class ModelEMA:
@@ -178,10 +185,8 @@ def main(argv=None):
     last = os.path.join(args.out, "last.pt")
     ckpt = torch.load(last, map_location="cpu") if os.path.exists(last) else None
     cfg = ckpt["cfg"] if ckpt else load_config(args.config, args.set)
-    if ckpt and args.set:  # allow changing e.g. time_limit_h or epochs on resume
-        for o in args.set:
-            k, v = o.split("=", 1)
-            cfg[k] = yaml.safe_load(v)
+    if ckpt:  # allow changing e.g. time_limit_h or epochs on resume
+        apply_overrides(cfg, args.set)
     logf = open(os.path.join(args.out, "progress.log"), "a", buffering=1)
 
     def log(msg):

@@ -4,8 +4,9 @@
 # dies for good 10 s (drone time) after the take-off command (--cut-link-s 10: nothing in or out,
 # discovery unanswered) while its flight model flies on, with the failsafe set to land after 3 s
 # without the controller (--link-lost-land-s 3). Checked:
-#   - the drone's own failsafe: within 1 s of the cut it holds its position (no PCMD: hover), it
-#     stays airborne and in place until the failsafe, then lands by itself;
+#   - the drone's own failsafe: half a second after the cut it lets go of the last PCMD and
+#     brakes to a stand (judged against its own speed at the cut), stays airborne and in place
+#     until the failsafe, then lands by itself;
 #   - the pipeline: the bebop source reports the loss, retries, and after reconnect_timeout_s
 #     (3 s here) the run ends by itself with exit 1 and an error naming the drone;
 #   - what was produced is kept: poses.csv and the controller's log hold the flight up to the
@@ -64,24 +65,29 @@ c0 = at(t_cut)
 print("at the cut (t = %.2f s): state %s, position %s, horizontal speed %.2f m/s" % (t_cut, c0["state"],
       [round(v, 3) for v in pos(c0)], speed(c0)))
 if c0["state"] not in ("hovering", "flying"): fail.append("the drone was not airborne at the cut (%s)" % c0["state"])
-# No PCMD for 0.5 s: hover. From cut + 1 s until the failsafe (cut + 3 s) it holds position.
+# The last PCMD holds for 0.5 s (wall clock: at most that of drone time), then the drone brakes
+# (hover_brake_gain 1.6/s + drag 0.55/s: its speed decays with a ~0.47 s time constant) and stands
+# until the failsafe (cut + 3 s). How fast it flew at the cut varies (0.1-0.5 m/s seen: where the
+# cut falls in the flight), so the braking is judged against its own speed, not a fixed figure.
 hold = [r for t, r in truth if t_cut + 1.0 <= t <= t_cut + 2.9]
 if not hold: fail.append("no truth after the cut")
 else:
-    vmax = max(speed(r) for r in hold)
-    p1 = pos(hold[0])
-    drift = max(math.dist(pos(r), p1) for r in hold)
-    print("cut + 1 s .. + 2.9 s: max horizontal speed %.3f m/s, drift %.3f m, states %s" % (
-        vmax, drift, sorted({r["state"] for r in hold})))
-    # The drone brakes from its speed at the cut (the last PCMD holds for 0.5 s of drone time, and
-    # where in its 40 Hz cycle the cut falls varies): at cut + 1 s it may still move at ~0.1 m/s
-    # (0.06-0.12 seen); by cut + 1.5 s it must stand.
+    def vmax_in(a, b): return max((speed(r) for t, r in truth if t_cut + a <= t <= t_cut + b), default=0.0)
+    v_release = vmax_in(0.0, 0.6)   # the fastest it flew while the last PCMD still held
+    v_1 = speed(hold[0])            # at cut + 1 s
+    v_15 = vmax_in(1.5, 2.9)
+    v_stand = vmax_in(2.4, 2.9)
     settled = [r for t, r in truth if t_cut + 1.5 <= t <= t_cut + 2.9]
-    vmax_settled = max((speed(r) for r in settled), default=0.0)
-    print("cut + 1.5 s .. + 2.9 s: max horizontal speed %.3f m/s" % vmax_settled)
-    if vmax > 0.2: fail.append("not braking after the cut: %.3f m/s at cut + 1 s or later" % vmax)
-    if vmax_settled > 0.05: fail.append("not hovering after the cut: %.3f m/s" % vmax_settled)
-    if drift > 0.1: fail.append("drifted %.3f m while hovering" % drift)
+    p15 = pos(settled[0]) if settled else pos(hold[0])
+    drift = max((math.dist(pos(r), p15) for r in settled), default=0.0)
+    print("speed: %.3f m/s at most while the last PCMD held, %.3f at cut + 1 s, %.3f at most from + 1.5 s, "
+          "%.3f at most from + 2.4 s; moved %.3f m from + 1.5 s to + 2.9 s; states %s" % (
+          v_release, v_1, v_15, v_stand, drift, sorted({r["state"] for r in hold})))
+    # Expected from the model: v_1 ~0.35 v_release, v_15 ~0.35 v_1, v_stand < 0.02 v_release.
+    if v_1 > max(0.6 * v_release, 0.05): fail.append("not braking after the cut: %.3f m/s at cut + 1 s, %.3f before" % (v_1, v_release))
+    if v_15 > max(0.5 * v_1, 0.03): fail.append("not slowing after cut + 1 s: %.3f m/s after + 1.5 s, %.3f at + 1 s" % (v_15, v_1))
+    if v_stand > 0.03: fail.append("not standing from cut + 2.4 s: %.3f m/s" % v_stand)
+    if drift > 0.06: fail.append("drifted %.3f m while hovering" % drift)
     if any(r["state"] not in ("hovering", "flying") for r in hold): fail.append("left the air before the failsafe")
 land = [t for t, r in truth if t > t_cut and r["state"] == "landing"]
 if "failsafe landing" not in sim or not land: fail.append("the drone's failsafe never landed it")

@@ -89,7 +89,8 @@ class Yolov8Detector final : public Detector {
     s.add_int("decode_max_hamming", 1).range(0, 3).describe("bit errors accepted by the decoder");
     s.add_double("edge_margin_px", 10.0).range(0, 100).describe(
         "markers the network finds but nobody decodes are dropped when their box comes this close to the image "
-        "border: cut by the edge, their corners cannot be placed (0 keeps them)");
+        "border: cut by the edge, their corners are guesses (0 keeps them); a class-agnostic model's are kept where "
+        "each edge's visible part places its line (corners outside the image measured) and the code reads");
     s.add("fallback_confidence", ParamType::kDouble).optional().range(0, 1).describe(
         "an undecoded marker is kept (with the network's class; a class-agnostic model's: when its code reads "
         "through the corners) when its score is at least this (1 = decoded markers only; default: confidence)");
@@ -421,8 +422,11 @@ class Yolov8Detector final : public Detector {
         if (spec_.class_agnostic && !code_reader_) continue;  // no id without a decode
         // A marker cut by the image edge never decodes, and the network's corners for it are
         // guesses: in the sim's flights, detections within 10 px of the border had corners
-        // 4-6 px off on average (one pulled a pose by 10 cm), those further in 0.14 px.
-        if (edge_margin_ > 0 && near_border(d.box, frame.image.cols, frame.image.rows, edge_margin_)) continue;
+        // 4-6 px off on average (one pulled a pose by 10 cm), those further in 0.14 px. A
+        // class-agnostic model's such marker is kept only where its corners could be measured
+        // (each edge's visible part re-found) and its code reads through them.
+        const bool at_border = edge_margin_ > 0 && near_border(d.box, frame.image.cols, frame.image.rows, edge_margin_);
+        if (at_border && !(spec_.class_agnostic && refine_)) continue;
         if (use_kpts_ && c.has_kpts) {
           for (int k = 0; k < 4; ++k) d.corners[k] = cv::Point2d(c.kpts[k].x, c.kpts[k].y);
         } else {
@@ -430,16 +434,35 @@ class Yolov8Detector final : public Detector {
           d.corners = {cv::Point2d(b.x, b.y), cv::Point2d(b.x + b.width, b.y),
                        cv::Point2d(b.x + b.width, b.y + b.height), cv::Point2d(b.x, b.y + b.height)};
         }
-        if (refine_) yv::refine_corners(grey, &d.corners);
-        if (spec_.class_agnostic) {
+        if (!spec_.class_agnostic) {
+          if (refine_) yv::refine_corners(grey, &d.corners);
+        } else {
           // The network's corners come in the image-based order; the code says which is the
           // tag's top-left (rotation), and a crop whose bits match no code is not a marker.
-          yolotag::apriltag::CodeReading r = code_reader_->read(grey, d.corners);
+          const std::array<cv::Point2d, 4> net_corners = d.corners;
+          yv::RefineOptions ro;
+          ro.inside_darker = code_reader_->reversed_border() ? -1 : 1;
+          ro.allow_cut = at_border;
+          bool measured = refine_ && yv::refine_corners(grey, &d.corners, ro);
+          if (at_border && !measured) d.corners = net_corners;
+          yolotag::apriltag::CodeReading r;
+          if (!at_border || measured) r = code_reader_->read(grey, d.corners);
+          // Where that did not read, the network's corners may be further off than the fine
+          // search reaches (large, steeply tilted markers: 5-20 % of the side): search wider.
+          if (!r.ok && refine_) {
+            std::array<cv::Point2d, 4> wide = net_corners;
+            if (yv::refine_corners_wide(grey, &wide, ro)) {
+              const yolotag::apriltag::CodeReading rw = code_reader_->read(grey, wide);
+              if (rw.ok) r = rw, d.corners = wide, measured = true;
+            }
+          }
           // Few candidate codes tolerate more bit errors (blur, noise) at the same risk.
-          if (!r.ok && map_max_hamming_ > 0) r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
-          if (!r.ok) continue;
+          if (!r.ok && map_max_hamming_ > 0 && (!at_border || measured))
+            r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
+          if (!r.ok || (at_border && !measured)) continue;
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
+          d.box = box_of(d.corners);
         }
       }
       items.push_back(std::move(it));

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -32,6 +33,9 @@ namespace {
 // What the shipped model (the one-class run's iteration 7,000) finds on these frames, less one:
 // it found 16 of 16, 24 of 24, 8 of 8 and 8 of 8 (tag25h9).
 constexpr int kRotatedMin = 15, kTiltedMin = 23, kSmallMin = 7, kFamilyMin = 7;
+// Markers cut by the image edge: it found 6 of 12 (docs/model.md), the other 6 had a whole edge
+// outside the image.
+constexpr int kCutMin = 5;
 
 // The sidecar's operating point (input 448x256, confidence 0.5).
 const std::string kOperatingPoint = "\nthreads: 2";
@@ -78,6 +82,7 @@ Eigen::Isometry3d view(double distance, double tilt_deg, double pan_deg) {
 struct Result {
   int markers = 0, right = 0, wrong = 0;
   double worst_corner_px = 0;
+  std::set<int> right_ids;
 };
 
 // A detection is right when its id is a marker of the map and its corners, index by index,
@@ -107,6 +112,7 @@ Result run(PluginHarness& h, const LandmarkMap& map, const Eigen::Isometry3d& wo
     if (ok) {
       seen[d.id] = true;
       ++r.right;
+      r.right_ids.insert(d.id);
       r.worst_corner_px = std::max(r.worst_corner_px, worst);
     } else {
       ++r.wrong;
@@ -152,6 +158,46 @@ TEST(Yolov8Agnostic, FindsSmallMarkers) {
   std::printf("small: %d of %d found, %d wrong\n", r.right, r.markers, r.wrong);
   EXPECT_EQ(r.wrong, 0);
   EXPECT_GE(r.right, kSmallMin);
+}
+
+TEST(Yolov8Agnostic, FindsMarkersCutByTheImageEdgeWithTheirHiddenCornersPlaced) {
+  // The camera moved so that the right column (and in the last view the top row) runs out of
+  // the image, as a drone's markers do entering or leaving the view. A marker cut by the edge
+  // is kept where the visible parts of its four edges place its corners, also those outside
+  // the image: within 2 px of the truth (run() checks every detection's corners; the network's
+  // own corners there are 10-17 px off). In the last view the top row's top edges lie wholly
+  // outside, where no line places the corners, and the right column's network corners are
+  // further off than the search: none is found there, and nothing wrong may be reported.
+  const LandmarkMap map = grid(300, 4, 2, 0.16, 0.34, 10, 45.0);
+  const CameraModel cam = camera();
+  int cut_markers = 0, cut_found = 0, wrong = 0;
+  for (const Eigen::Vector3d& shift : {Eigen::Vector3d(-0.52, -0.30, 0), Eigen::Vector3d(-0.53, -0.35, 0),
+                                       Eigen::Vector3d(-0.54, -0.36, 0), Eigen::Vector3d(-0.56, -0.43, 0)}) {
+    Eigen::Isometry3d pose = view(1.4, 0, 0);
+    pose.translation() += shift;
+    std::set<int> cut;
+    for (const Landmark& lm : map.landmarks()) {
+      int outside = 0;
+      for (const Eigen::Vector3d& w : lm.world_corners()) {
+        cv::Point2d px;
+        ASSERT_TRUE(cam.project(pose.inverse() * w, &px));
+        outside += px.x < -0.5 || px.y < -0.5 || px.x > cam.width() - 0.5 || px.y > cam.height() - 0.5;
+      }
+      if (outside > 0 && outside < 4) cut.insert(lm.id);
+    }
+    const Result r = run(harness(), map, pose);
+    int found = 0;
+    for (int id : cut) found += r.right_ids.count(id) ? 1 : 0;
+    std::printf("camera moved by (%.2f, %.2f) m: %d of %zu cut markers found; all markers %d of %d, %d wrong, worst "
+                "corner %.2f px\n", shift.x(), shift.y(), found, cut.size(), r.right, r.markers, r.wrong,
+                r.worst_corner_px);
+    cut_markers += static_cast<int>(cut.size());
+    cut_found += found;
+    wrong += r.wrong;
+  }
+  ASSERT_EQ(cut_markers, 12);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(cut_found, kCutMin);
 }
 
 TEST(Yolov8Agnostic, TheConfiguredFamilyDecidesWhatIsKept) {

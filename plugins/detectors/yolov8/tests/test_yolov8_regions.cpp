@@ -121,6 +121,88 @@ cv::Mat draw_tag(const std::string& family, int id, const std::array<cv::Point2d
   });
 }
 
+// The square's corners turned `deg` about `centre`, TL first, clockwise on screen.
+std::array<cv::Point2d, 4> turned_square(const cv::Point2d& centre, double side, double deg) {
+  const double a = deg * CV_PI / 180.0, r = side / std::sqrt(2.0);
+  std::array<cv::Point2d, 4> quad;
+  for (int k = 0; k < 4; ++k) {
+    const double t = a - 3 * CV_PI / 4 + k * CV_PI / 2;
+    quad[static_cast<std::size_t>(k)] = centre + cv::Point2d(r * std::cos(t), r * std::sin(t));
+  }
+  return quad;
+}
+
+int corners_outside(const std::array<cv::Point2d, 4>& c, cv::Size size) {
+  int n = 0;
+  for (const cv::Point2d& p : c) n += p.x < -0.5 || p.y < -0.5 || p.x > size.width - 0.5 || p.y > size.height - 0.5;
+  return n;
+}
+
+TEST(Yolov8Refine, PlacesTheCornersOfATagCutByTheImageEdgeFromItsVisibleEdges) {
+  // A marker entering the view: one corner outside the image (its two edges cut), the network's
+  // guess 2 px off. Its lines, fitted to what is visible, place even the hidden corner.
+  const cv::Size size(240, 200);
+  for (const auto& [family, id] : std::vector<std::pair<std::string, int>>{{"tag36h11", 300}, {"tagStandard41h12", 1500}}) {
+    const std::array<cv::Point2d, 4> truth = turned_square({190.5, 110.25}, 100, 25);
+    ASSERT_EQ(corners_outside(truth, size), 1) << family;
+    const cv::Mat grey = draw_tag(family, id, truth, size);
+    const std::array<cv::Point2d, 4> guess = {truth[0] + cv::Point2d(1.5, -2), truth[1] + cv::Point2d(-2, 1.5),
+                                              truth[2] + cv::Point2d(2, 2), truth[3] + cv::Point2d(-1.5, 2)};
+    yv::RefineOptions o;
+    o.inside_darker = yolotag::apriltag::family_tag_image(family, id).reversed_border ? -1 : 1;
+    std::array<cv::Point2d, 4> c = guess;
+    EXPECT_FALSE(yv::refine_corners(grey, &c, o)) << family << ": edges out of the image are refused by default";
+    EXPECT_EQ(c, guess);
+    o.allow_cut = true;
+    ASSERT_TRUE(yv::refine_corners(grey, &c, o)) << family;
+    for (int k = 0; k < 4; ++k)
+      EXPECT_LT(std::hypot(c[k].x - truth[k].x, c[k].y - truth[k].y), 0.3) << family << " corner " << k;
+  }
+}
+
+TEST(Yolov8Refine, RefusesACutEdgeTooShortToPlaceItsLine) {
+  // Most of the marker beyond the left edge: its top and bottom edges show under 0.3 of their length.
+  const cv::Size size(240, 200);
+  const std::array<cv::Point2d, 4> truth = turned_square({-20.0, 100.0}, 100, 0);
+  const cv::Mat grey = draw_tag("tag36h11", 300, truth, size);
+  yv::RefineOptions o;
+  o.inside_darker = 1;
+  o.allow_cut = true;
+  std::array<cv::Point2d, 4> c = truth;
+  EXPECT_FALSE(yv::refine_corners(grey, &c, o));
+  EXPECT_EQ(c, truth);
+}
+
+TEST(Yolov8Refine, TheWideSearchReachesCornersAnEighthOfTheSideOff) {
+  // A 150-px marker whose guessed corners are turned 6 deg and shifted 11 px (12-16 px off, a
+  // network's error on large tilted markers): beyond the fine search (at most 12 px), within the
+  // wide one; the polarity keeps it on the square's edge, not the margin's or the code's.
+  const cv::Size size(320, 280);
+  for (const auto& [family, id] : std::vector<std::pair<std::string, int>>{{"tag36h11", 300}, {"tag25h9", 17},
+                                                                          {"tagStandard41h12", 1500}}) {
+    const std::array<cv::Point2d, 4> truth = turned_square({160.5, 140.25}, 150, 12);
+    const cv::Mat grey = draw_tag(family, id, truth, size);
+    const std::array<cv::Point2d, 4> guess = turned_square({169.5, 133.25}, 150, 18);
+    ASSERT_GT(mean_corner_error(guess, truth), 12.0);
+    yv::RefineOptions o;
+    o.inside_darker = yolotag::apriltag::family_tag_image(family, id).reversed_border ? -1 : 1;
+    std::array<cv::Point2d, 4> fine = guess;
+    if (yv::refine_corners(grey, &fine, o)) {
+      EXPECT_GT(mean_corner_error(fine, truth), 1.0) << family;
+    }
+    std::array<cv::Point2d, 4> wide = guess;
+    ASSERT_TRUE(yv::refine_corners_wide(grey, &wide, o)) << family;
+    EXPECT_LT(mean_corner_error(wide, truth), 0.2) << family;
+  }
+  const cv::Mat flat(280, 320, CV_8UC1, cv::Scalar(128));
+  std::array<cv::Point2d, 4> c = turned_square({160, 140}, 150, 0);
+  const auto before = c;
+  yv::RefineOptions o;
+  o.inside_darker = 1;
+  EXPECT_FALSE(yv::refine_corners_wide(flat, &c, o));
+  EXPECT_EQ(c, before);
+}
+
 TEST(Yolov8RegionDecoder, TheDefaultCropHoldsTheWholeCodeOfEveryLearnedFamily) {
   // The network's box is the box of the square's corners; tagStandard41h12's outer data ring lies
   // 0.2-0.4 of the square's side outside them, so its crop must reach further than tag36h11's.

@@ -57,6 +57,8 @@ class CodeReader {
   static std::array<cv::Point2d, 4> tag_corners(const std::array<cv::Point2d, 4>& given, int rotation);
 
   const std::string& family() const { return family_; }
+  // The square is lighter than its surround (tagStandard41h12), not the usual black on white.
+  bool reversed_border() const { return reversed_border_; }
 
   // The bit errors a reader of `family` accepts by default: the most, up to 2, at which a
   // pattern of random bits falls within that distance of one of the family's codes (under any

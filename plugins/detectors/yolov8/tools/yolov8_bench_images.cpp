@@ -3,7 +3,7 @@
 // family by family and pooled: recall (right id), precision, wrong ids, recall with any id,
 // corner error, milliseconds, and recall by marker size, motion blur, defocus, tilt.
 //
-//   yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT]
+//   yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT] [--per-marker CSV]
 //       --detector NAME='{plugin: apriltag, family: FAMILY, decimate: 1}' [--detector ...]
 //
 // Each detector is configured once per family, the word FAMILY in its YAML replaced by the
@@ -14,6 +14,10 @@
 // score_detections (docs/evaluation.md), boxes clipped to the image, IoU >= 0.5. A bin's recall
 // is scored with only that bin's markers counted. Images are read once and kept in memory;
 // each image goes through every detector in turn (timings comparable side by side only).
+// --per-marker writes one row per target marker and detector (found with the right id, found
+// with any id, corner error): which markers a detector misses, to look at them. Each row is
+// scored in its own frame with only that marker counted, so a detection two targets compete
+// for may count for both (the pooled figures above match each detection once).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -43,7 +47,7 @@ using namespace yolotag;
 namespace {
 
 struct Options {
-  fs::path set_dir, json;
+  fs::path set_dir, json, per_marker;
   std::vector<std::string> families = {"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"};
   std::vector<tools::DetectorArg> detectors;
   std::string label;
@@ -51,7 +55,7 @@ struct Options {
 
 [[noreturn]] void usage(const std::string& why) {
   tools::usage_exit("yolov8-bench-images", why,
-                    "usage: yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT]\n"
+                    "usage: yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT] [--per-marker CSV]\n"
                     "       --detector NAME='{plugin: ..., family: FAMILY, ...}' [--detector ...]\n");
 }
 
@@ -71,6 +75,7 @@ Options parse(int argc, char** argv) {
     if (a == "--families") o.families = split(val(), ',');
     else if (a == "--json") o.json = val();
     else if (a == "--label") o.label = val();
+    else if (a == "--per-marker") o.per_marker = val();
     else if (a == "--detector") o.detectors.push_back(tools::detector_arg(val(), usage));
     else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
     else if (o.set_dir.empty()) o.set_dir = a;
@@ -90,7 +95,7 @@ struct GtMarker {
 };
 
 struct Image {
-  std::string name;
+  std::string name;  // file name in images/test
   cv::Mat bgr;
   std::vector<GtMarker> markers;
 };
@@ -201,6 +206,31 @@ struct Tally {
 
 double ratio(std::size_t a, std::size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : NAN; }
 
+void write_per_marker(std::ostream& out, const std::string& detector, const std::string& family,
+                      const std::vector<Image>& images, const std::vector<eval::MarkerObservation>& found,
+                      const std::vector<eval::MarkerObservation>& truth, const std::vector<const GtMarker*>& truth_src,
+                      const std::vector<std::size_t>& truth_image, const eval::DetectionScoreOptions& so) {
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (!truth[k].counted) continue;
+    std::vector<eval::MarkerObservation> dets, gt;
+    for (const auto& d : found)
+      if (d.frame == truth[k].frame) dets.push_back(d);
+    for (std::size_t j = 0; j < truth.size(); ++j) {
+      if (truth[j].frame != truth[k].frame) continue;
+      gt.push_back(truth[j]);
+      gt.back().counted = j == k;
+    }
+    const eval::DetectionScore s = eval::score_detections(dets, gt, so);
+    const GtMarker& g = *truth_src[k];
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ",%d,%.2f,%.1f,%.2f,%.2f,%.1f,%zu,%zu,", g.id, g.side, g.tilt, g.motion, g.defocus,
+                  g.noise, s.matched, s.found_any_id);
+    out << detector << ',' << family << ',' << images[truth_image[k]].name << buf;
+    if (!s.match_corner_mean_px.empty()) out << s.match_corner_mean_px.front();
+    out << '\n';
+  }
+}
+
 int run(const Options& o) {
   PluginRegistry registry;
   registry.scan(PluginRegistry::search_path({}));
@@ -210,6 +240,12 @@ int run(const Options& o) {
   std::vector<Tally> tally(o.detectors.size());
   std::ofstream json;
   if (!o.json.empty()) json.open(o.json, std::ios::app);
+  std::ofstream per_marker;
+  if (!o.per_marker.empty()) {
+    per_marker.open(o.per_marker);
+    if (!per_marker) throw std::runtime_error(o.per_marker.string() + ": cannot write");
+    per_marker << "detector,family,image,id,side_px,tilt_deg,motion_px,defocus_px,noise,found,found_any_id,corner_err_px\n";
+  }
   for (const std::string& family : o.families) {
     std::vector<StagePtr<Detector>> dets;
     for (const tools::DetectorArg& da : o.detectors) {
@@ -221,6 +257,7 @@ int run(const Options& o) {
     std::vector<std::vector<eval::MarkerObservation>> found(dets.size());
     std::vector<eval::MarkerObservation> truth;
     std::vector<const GtMarker*> truth_src;
+    std::vector<std::size_t> truth_image;  // index into images, per truth row
     for (std::size_t fi = 0; fi < images.size(); ++fi) {
       Frame frame;
       frame.image = images[fi].bgr;
@@ -233,6 +270,7 @@ int run(const Options& o) {
         m.counted = g.family == family;
         truth.push_back(m);
         truth_src.push_back(&g);
+        truth_image.push_back(fi);
       }
       for (std::size_t i = 0; i < dets.size(); ++i) {
         if (fi == 0) (void)dets[i]->detect(frame);  // warm-up
@@ -259,6 +297,8 @@ int run(const Options& o) {
       tally[i].add(s);
       std::printf("  %-16s %-24s gt %4zu recall %.4f precision %.4f wrong ids %zu\n", family.c_str(),
                   o.detectors[i].name.c_str(), s.n_gt, s.recall, s.precision, s.wrong_id);
+      if (per_marker.is_open()) write_per_marker(per_marker, o.detectors[i].name, family, images, found[i], truth,
+                                                 truth_src, truth_image, so);
       for (const Bin& b : bin_rules) {
         std::vector<eval::MarkerObservation> t = truth;
         for (std::size_t k = 0; k < t.size(); ++k) t[k].counted = t[k].counted && b.in(*truth_src[k]);

@@ -10,7 +10,7 @@ the marker's; "right id" also needs the right family and the decoded id. Corner 
 distance of the four corners (pixels of the 640x360 frame; the network alone, which knows no
 rotation, under the best of the 4 cyclic orders; with decoding, in the decoded rotation).
 
-    /usr/bin/python3 eval_generalisation.py CHECKPOINT [--conf 0.5] [--json OUT.json]
+    /usr/bin/python3 eval_generalisation.py CHECKPOINT [--conf 0.5] [--json OUT.json] [--set DIR]
 """
 import argparse
 import csv
@@ -37,13 +37,13 @@ from model import decode  # noqa: E402
 SET = os.path.normpath(os.path.join(HERE, "..", "..", "bench", "generalisation"))
 
 
-def load_gt():
-    rows = list(csv.DictReader(open(os.path.join(SET, "markers.csv"))))
+def load_gt(set_dir=SET):
+    rows = list(csv.DictReader(open(os.path.join(set_dir, "markers.csv"))))
     by = {}
     for r in rows:
         r["corners"] = np.array([[float(r[f"x{i}"]), float(r[f"y{i}"])] for i in range(1, 5)])
         by.setdefault(r["image"], []).append(r)
-    images = sorted(os.listdir(os.path.join(SET, "images", "test")))
+    images = sorted(os.listdir(os.path.join(set_dir, "images", "test")))
     return images, by
 
 
@@ -77,12 +77,20 @@ def main():
     ap.add_argument("--conf", type=float, default=0.5)
     ap.add_argument("--json")
     ap.add_argument("--no-apriltag", action="store_true")
+    ap.add_argument("--set", default=SET, help="a set in the same layout (markers.csv, images/test/); "
+                    "default: the frozen generalisation set")
+    ap.add_argument("--families", help="comma-separated: score only these families' markers (the others "
+                    "neither count nor count against), e.g. the families the checkpoint learned")
     a = ap.parse_args()
     torch.set_num_threads(2)
     model, cfg, _ = load_model(a.checkpoint)
     names = cfg.get("names") or A.FAMILIES
     w, h = cfg["imgsz"]
-    images, gt = load_gt()
+    images, gt = load_gt(a.set)
+    decode_families = a.families.split(",") if a.families else A.FAMILIES
+    if a.families:
+        keep = set(a.families.split(","))
+        gt = {k: [r for r in v if r["family"] in keep] for k, v in gt.items()}
     dets = {"yolo": [], "yolo+decode": []}
     if not a.no_apriltag:
         dets["apriltag_d1"], dets["apriltag_d2"] = [], []
@@ -92,7 +100,7 @@ def main():
     all_rows = []
     t_net = 0.0
     for name in images:
-        img = cv2.imread(os.path.join(SET, "images", "test", name))
+        img = cv2.imread(os.path.join(a.set, "images", "test", name))
         grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
         rows = gt.get(name, [])
         all_rows += rows
@@ -106,10 +114,16 @@ def main():
         det = postprocess(boxes[0].numpy(), scores[0].numpy(), kpts[0].numpy(), conf=a.conf, iou=0.5,
                           class_aware=False)
         corners = [((d[6:].reshape(4, 3)[:, :2] - [left, top]) / r) for d in det]
-        fam = [names[int(d[5])] for d in det]
+        # A one-class model ("marker") says no family: its code is read against each family in
+        # turn, as the plugin does for a map of that family.
+        fam = [names[int(d[5])] if names[0] in A.FAMILIES else None for d in det]
         ids, dcorners = [], []
-        for c, f in zip(corners, fam):
-            res = D.decode(grey, c, f)
+        for j, (c, f) in enumerate(zip(corners, fam)):
+            for f_try in ([f] if f else decode_families):
+                res = D.decode(grey, c, f_try)
+                if res["ok"]:
+                    fam[j] = f_try
+                    break
             ids.append(res["id"] if res["ok"] else -1)
             k = max(res["rotation"], 0)  # the network's corner order is image-based: the decode's
             dcorners.append(c[[(i + k) % 4 for i in range(4)]])  # rotation gives the tag's own
@@ -130,7 +144,7 @@ def main():
                     fps[k] += 1
                     continue
                 f, i, c = res_used[d]
-                right = f == rows[g]["family"] and (i is None or i == int(rows[g]["id"]))
+                right = (f is None or f == rows[g]["family"]) and (i is None or i == int(rows[g]["id"]))
                 if k != "yolo" and not right:
                     fps[k] += 1  # a wrong id is a false positive
                 if k == "yolo":  # no id, no rotation: the best of the 4 cyclic orders

@@ -1,6 +1,6 @@
 # The class-agnostic YOLOv8 model (models/yolotag_agnostic.onnx: one class, a marker of one of
 # four families; family and id from decoding) at its sidecar's operating point (448x256,
-# confidence 0.5) in the sim's lab whose markers carry ids 301-308; see docs/model.md.
+# confidence 0.2) in the sim's lab whose markers carry ids 301-308; see docs/model.md.
 #   yolotag-run pipelines/sim_yolov8_agnostic_ids301.yaml --set source.fps=5 --set source.duration_s=12
 camera:
   calibration: config/bebop2_camera.yaml

@@ -32,7 +32,7 @@ families:
 - tag16h5
 - tagStandard41h12
 family: tag36h11
-conf: 0.5
+conf: 0.2
 train:
   width: 0.125
   depth: 0.33

@@ -23,9 +23,13 @@
 #       (cli/bench/tracking_table.py) and the figure (cli/bench/plot_tracking_bench.py, FIGURE).
 BENCH_FLIGHTS=(paper:spiral_eight:30001 paper:rect_eight:30002 hard:spiral_eight:30003 hard:rect_eight:30004)
 
+# A folder made absolute (the pipelines resolve their paths from their own folder, so every
+# path handed to them must be absolute; OUT may be given either way).
+bench_abs_dir() { mkdir -p "$1" && (cd "$1" && pwd); }
+
 bench_record() {
-  local out=$1 bin=$2 f preset traj seed bag
-  mkdir -p "$out"
+  local out bin=$2 f preset traj seed bag
+  out=$(bench_abs_dir "$1")
   for f in "${BENCH_FLIGHTS[@]}"; do
     IFS=: read -r preset traj seed <<<"$f"
     bag="$out/${preset}_${traj}.bag"
@@ -33,15 +37,16 @@ bench_record() {
       echo "bench: recording $bag" >&2
       "$bin/yolotag-run" pipelines/bench/record_flight.yaml --set source.preset="$preset" \
         --set source.trajectory="$traj" --set source.seed="$seed" --set source.texture_seed="$seed" \
-        --set source.duration_s="${DURATION_S:-20}" --set sinks.0.path="$PWD/$bag" \
-        --set sinks.1.path="$PWD/${bag%.bag}_frames.csv" \
-        --set sinks.1.gt_markers_path="$PWD/${bag%.bag}_gt_markers.csv" >/dev/null
+        --set source.duration_s="${DURATION_S:-20}" --set sinks.0.path="$bag" \
+        --set sinks.1.path="${bag%.bag}_frames.csv" \
+        --set sinks.1.gt_markers_path="${bag%.bag}_gt_markers.csv" >/dev/null
     fi
   done
 }
 
 bench_replay() {
-  local out=$1 bin=$2 repeat=$3 results=$4
+  local out bin=$2 repeat=$3 results=$4
+  out=$(bench_abs_dir "$1")
   shift 4
   local pipes=("$@") rep f preset traj seed bag p run end=()
   [ -n "${BENCH_END:-}" ] && end=(--set source.end="$BENCH_END")
@@ -49,12 +54,12 @@ bench_replay() {
   for rep in $(seq 1 "$repeat"); do
     for f in "${BENCH_FLIGHTS[@]}"; do
       IFS=: read -r preset traj seed <<<"$f"
-      bag="$PWD/$out/${preset}_${traj}.bag"
+      bag="$out/${preset}_${traj}.bag"
       for p in "${pipes[@]}"; do
         run="$out/runs/$p/${preset}_${traj}_$rep"
         mkdir -p "$run"
         "$bin/yolotag-run" "pipelines/bench/replay_$p.yaml" --set source.path="$bag" \
-          --set sinks.0.path="$PWD/$run/poses.csv" --set sinks.0.detections_path="$PWD/$run/detections.csv" \
+          --set sinks.0.path="$run/poses.csv" --set sinks.0.detections_path="$run/detections.csv" \
           "${end[@]}" --stats-json "$run/stats.json" >/dev/null 2>"$run/stderr.txt"
         # The true corners of the frames replayed (frame numbers are the same from 0 on).
         awk -F, -v n="$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["frames"])' "$run/stats.json")" \

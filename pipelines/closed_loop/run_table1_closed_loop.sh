@@ -33,6 +33,7 @@ read -r -a seeds <<<"${YOLOTAG_CL_SEEDS:-1 2 3}"
 read -r -a presets <<<"${YOLOTAG_CL_PRESETS:-paper hard}"
 
 mkdir -p "$OUT"
+OUT=$(cd "$OUT" && pwd)  # the pipelines resolve relative paths from their own folder
 for name in "${names[@]}"; do
   if [[ $name == yolov8* ]] && [ ! -e "$PLUGINS/yolotag_detector_yolov8.so" ]; then
     echo "run_table1_closed_loop: no yolov8 detector plugin: $name skipped" >&2
@@ -48,7 +49,7 @@ for name in "${names[@]}"; do
         # A flight that fails (the drone leaves the room) is scored as far as it got.
         "$BIN/yolotag-run" "pipelines/closed_loop/$name.yaml" \
           --set "source.preset=$preset" --set "source.seed=$seed" --set "sinks.0.trajectory=$trajectory" \
-          --set "sinks.0.log_path=$PWD/$dir/controller.csv" --set "sinks.1.path=$PWD/$dir/poses.csv" \
+          --set "sinks.0.log_path=$dir/controller.csv" --set "sinks.1.path=$dir/poses.csv" \
           --stats-json "$dir/stats.json" >"$dir/run.log" 2>&1 || echo "  (yolotag-run exit $?: see $dir/run.log)" >&2
         /usr/bin/python3 pipelines/closed_loop/score_flight.py "$dir/poses.csv" --controller-log "$dir/controller.csv" \
           --eval "$BIN/yolotag-eval" --json "$dir/score.json" >/dev/null

@@ -444,7 +444,6 @@ class Yolov8Detector final : public Detector {
           ro.inside_darker = code_reader_->reversed_border() ? -1 : 1;
           ro.allow_cut = at_border;
           bool measured = refine_ && yv::refine_corners(grey, &d.corners, ro);
-          if (at_border && !measured) d.corners = net_corners;
           yolotag::apriltag::CodeReading r;
           if (!at_border || measured) r = code_reader_->read(grey, d.corners);
           // Where that did not read, the network's corners may be further off than the fine

@@ -77,7 +77,9 @@ class AprilTagDetector final : public Detector {
                                  "projects the map's markers into the image)");
     family_name_ = params.get_string("family");
     family_ = create_family(family_name_);
-    region_reach_ = reach_past_region(family_name_);
+    // The region's quiet zone (PredictionOptions::quiet_zone) is sized for tag36h11's code;
+    // tagStandard41h12's reaches 0.275 of the square further (its outer data ring).
+    region_reach_ = code_reach_beyond_tag36h11(family_name_);
     detector_.reset(apriltag_detector_create());
     max_hamming_ = static_cast<int>(params.get_int("max_hamming"));
     apriltag_detector_add_family_bits(detector_.get(), family_.get(), max_hamming_);

@@ -242,9 +242,12 @@ class Yolov8Detector final : public Detector {
       decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
       if (p.get_bool("decode"))
         decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
-      if (spec_.class_agnostic && p.get_bool("read_code"))
+      if (spec_.class_agnostic && p.get_bool("read_code")) {
         code_reader_ = std::make_unique<yolotag::apriltag::CodeReader>(
             family, code_max_hamming());
+        code_refine_ = yv::RefineOptions{};
+        code_refine_.inside_darker = code_reader_->reversed_border() ? -1 : 1;
+      }
     } catch (const std::exception& e) {
       throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
     }
@@ -440,8 +443,7 @@ class Yolov8Detector final : public Detector {
           // The network's corners come in the image-based order; the code says which is the
           // tag's top-left (rotation), and a crop whose bits match no code is not a marker.
           const std::array<cv::Point2d, 4> net_corners = d.corners;
-          yv::RefineOptions ro;
-          ro.inside_darker = code_reader_->reversed_border() ? -1 : 1;
+          yv::RefineOptions ro = code_refine_;
           ro.allow_cut = at_border;
           bool measured = refine_ && yv::refine_corners(grey, &d.corners, ro);
           yolotag::apriltag::CodeReading r;
@@ -458,7 +460,7 @@ class Yolov8Detector final : public Detector {
           // Few candidate codes tolerate more bit errors (blur, noise) at the same risk.
           if (!r.ok && map_max_hamming_ > 0 && (!at_border || measured))
             r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
-          if (!r.ok || (at_border && !measured)) continue;
+          if (!r.ok) continue;  // at the border: never read through unmeasured corners
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
           d.box = box_of(d.corners);
@@ -541,6 +543,7 @@ class Yolov8Detector final : public Detector {
   std::vector<std::string> out_names_;
   std::unique_ptr<yv::RegionDecoder> decoder_;
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
+  yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
   std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
   int map_max_hamming_ = -1;  // < 0: no reading against the map
   // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and

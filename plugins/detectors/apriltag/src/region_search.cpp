@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "yolotag/apriltag/families.hpp"
 #include "yolotag/common/box.hpp"
 
 namespace yolotag::apriltag {
-
-double reach_past_region(const std::string& family) { return code_reach_beyond_tag36h11(family); }
 
 std::vector<cv::Rect> search_regions(const MarkerPrediction& prediction, double reach, cv::Size image) {
   std::vector<cv::Rect> regions;

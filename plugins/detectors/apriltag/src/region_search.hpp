@@ -13,12 +13,6 @@
 
 namespace yolotag::apriltag {
 
-// How much further than the prediction's region a family's code reaches, as a fraction of the
-// marker's square: the region's quiet zone (PredictionOptions::quiet_zone) is sized for tag36h11,
-// whose code reaches 1/8 past its square; tagStandard41h12's reaches 2/5 (its outer data ring),
-// so its regions grow by the difference, 0.275. 0 for the families that reach no further.
-double reach_past_region(const std::string& family);
-
 // The crops to search: the predicted markers' regions, each grown by `reach` of its predicted
 // square's size on every side and clipped to `image`, overlapping ones merged into their
 // bounding box (a tag is never split between two crops, and no pixel is searched twice).

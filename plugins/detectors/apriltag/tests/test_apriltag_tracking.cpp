@@ -13,6 +13,7 @@
 #include <string>
 
 #include "region_search.hpp"
+#include "yolotag/apriltag/families.hpp"
 #include "yolotag/apriltag/tag_renderer.hpp"
 #include "yolotag/common/csv.hpp"
 #include "yolotag/errors.hpp"
@@ -181,8 +182,8 @@ TEST(AprilTagTracking, ATagStandard41h12InATightPredictedRegionIsFound) {
   cut.image = cv::Mat(grey.size(), grey.type(), cv::Scalar(110));
   grey(p.markers[0].region).copyTo(cut.image(p.markers[0].region));
   EXPECT_TRUE(plain.detect(cut).empty());
-  EXPECT_DOUBLE_EQ(apriltag::reach_past_region("tag36h11"), 0.0);
-  EXPECT_DOUBLE_EQ(apriltag::reach_past_region("tagStandard41h12"), 0.4 - 0.125);
+  EXPECT_DOUBLE_EQ(apriltag::code_reach_beyond_tag36h11("tag36h11"), 0.0);
+  EXPECT_DOUBLE_EQ(apriltag::code_reach_beyond_tag36h11("tagStandard41h12"), 0.4 - 0.125);
 }
 
 TEST(AprilTagTracking, SearchRegionsMergeOverlappingRegions) {

@@ -212,13 +212,7 @@ TEST(Yolov8RegionDecoder, TheDefaultCropHoldsTheWholeCodeOfEveryLearnedFamily) {
     yv::RegionDecoder decoder(family, 1, 0.0);
     for (const double side : {24.0, 48.0, 90.0}) {
       // The square turned 20 deg about its centre, the box a little off as a network gives it.
-      const cv::Point2d c(120.5, 100.25);
-      const double a = 20.0 * CV_PI / 180.0, r = side / std::sqrt(2.0);
-      std::array<cv::Point2d, 4> quad;
-      for (int k = 0; k < 4; ++k) {
-        const double t = a - 3 * CV_PI / 4 + k * CV_PI / 2;  // TL first, clockwise on screen
-        quad[static_cast<std::size_t>(k)] = c + cv::Point2d(r * std::cos(t), r * std::sin(t));
-      }
+      const std::array<cv::Point2d, 4> quad = turned_square({120.5, 100.25}, side, 20);
       const cv::Mat grey = draw_tag(family, id, quad, cv::Size(240, 200));
       cv::Rect2d box = box_of(quad);
       box.x += 0.05 * box.width;

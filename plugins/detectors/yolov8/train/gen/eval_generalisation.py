@@ -89,8 +89,7 @@ def main():
     images, gt = load_gt(a.set)
     decode_families = a.families.split(",") if a.families else A.FAMILIES
     if a.families:
-        keep = set(a.families.split(","))
-        gt = {k: [r for r in v if r["family"] in keep] for k, v in gt.items()}
+        gt = {k: [r for r in v if r["family"] in decode_families] for k, v in gt.items()}
     dets = {"yolo": [], "yolo+decode": []}
     if not a.no_apriltag:
         dets["apriltag_d1"], dets["apriltag_d2"] = [], []

@@ -38,6 +38,9 @@ SET = os.path.normpath(os.path.join(HERE, "..", "..", "bench", "generalisation")
 
 
 def load_gt(set_dir=SET):
+    for need in ("markers.csv", os.path.join("images", "test")):
+        if not os.path.exists(os.path.join(set_dir, need)):
+            raise SystemExit(f"{set_dir}: no {need} (a set holds markers.csv and images/test/)")
     rows = list(csv.DictReader(open(os.path.join(set_dir, "markers.csv"))))
     by = {}
     for r in rows:

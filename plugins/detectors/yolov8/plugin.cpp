@@ -31,8 +31,10 @@
 #include "onnx_check.hpp"
 #include "region_decoder.hpp"
 #include "region_tracker.hpp"
+#include "template_fit.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/families.hpp"
+#include "yolotag/apriltag/tag_image.hpp"
 #include "yolotag/landmark_map.hpp"
 #include "yolotag/detector.hpp"
 #include "yolotag/errors.hpp"
@@ -104,6 +106,18 @@ class Yolov8Detector final : public Detector {
         "bit errors accepted when reading the code through the network's corners (default: the family's, "
         "CodeReader::default_max_hamming: 2, tag16h5 1, whose 30 short codes a random pattern would match "
         "within 2 bits 25 % of the time)");
+    s.add_bool("soft_read", true).describe(
+        "class-agnostic model: where the code does not read bit by bit through measured (refined) corners, read "
+        "it by soft decision (each bit weighed by how clearly it lies on its side of the threshold; "
+        "CodeReader::read_soft) within soft_max_distance and soft_min_gap, then fit the marker's corners to its "
+        "whole blurred image (kept only where that fit holds). Reads blurred markers the bit read rejects");
+    s.add("soft_max_distance", ParamType::kDouble).optional().range(0, 16).describe(
+        "soft_read: the nearest code's soft distance at most this (default: the family's, CodeReader::"
+        "default_soft_limits, chosen on validation: tag36h11 2.5, tag25h9 1, tagStandard41h12 2.5; tag16h5 has "
+        "none and never soft-reads unless both limits are given)");
+    s.add("soft_min_gap", ParamType::kDouble).optional().range(0, 16).describe(
+        "soft_read: every other code (and rotation) at least this much further (default: the family's: "
+        "tag36h11 2, tag25h9 2, tagStandard41h12 1.5)");
     s.add_bool("read_map_codes", false).describe(
         "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
         "the family's codes is read again against the map's ids only, with up to map_code_max_hamming bit "
@@ -221,6 +235,7 @@ class Yolov8Detector final : public Detector {
     keep_unknown_ = p.get_bool("keep_unknown_ids");
     decode_min_side_ = p.get_double("decode_min_side");
     const std::string family = p.has("family") ? p.get_string("family") : spec_.family;
+    family_ = family;
     target_class_ = -1;
     if (spec_.class_agnostic) {
       const auto f = std::find(spec_.families.begin(), spec_.families.end(), family);
@@ -250,6 +265,19 @@ class Yolov8Detector final : public Detector {
       }
     } catch (const std::exception& e) {
       throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
+    }
+    soft_limits_.reset();
+    if (code_reader_ && p.get_bool("soft_read")) {
+      const std::optional<yolotag::apriltag::SoftLimits> d = yolotag::apriltag::CodeReader::default_soft_limits(family);
+      if (p.has("soft_max_distance") != p.has("soft_min_gap") && !d)
+        throw ConfigError(p.has("soft_max_distance") ? "soft_min_gap" : "soft_max_distance",
+                          family + " has no default soft-read limits: give both soft_max_distance and soft_min_gap");
+      if (d || p.has("soft_max_distance")) {
+        yolotag::apriltag::SoftLimits l = d.value_or(yolotag::apriltag::SoftLimits{});
+        if (p.has("soft_max_distance")) l.max_distance = p.get_double("soft_max_distance");
+        if (p.has("soft_min_gap")) l.min_gap = p.get_double("soft_min_gap");
+        soft_limits_ = l;
+      }
     }
     map_ids_.clear();
     map_max_hamming_ = -1;
@@ -450,19 +478,42 @@ class Yolov8Detector final : public Detector {
           if (!at_border || measured) r = code_reader_->read(grey, d.corners);
           // Where that did not read, the network's corners may be further off than the fine
           // search reaches (large, steeply tilted markers: 5-20 % of the side): search wider.
+          std::optional<std::array<cv::Point2d, 4>> wide;
           if (!r.ok && refine_) {
-            std::array<cv::Point2d, 4> wide = net_corners;
-            if (yv::refine_corners_wide(grey, &wide, ro)) {
-              const yolotag::apriltag::CodeReading rw = code_reader_->read(grey, wide);
-              if (rw.ok) r = rw, d.corners = wide, measured = true;
+            wide = net_corners;
+            if (yv::refine_corners_wide(grey, &*wide, ro)) {
+              const yolotag::apriltag::CodeReading rw = code_reader_->read(grey, *wide);
+              if (rw.ok) r = rw, d.corners = *wide, measured = true;
+            } else {
+              wide.reset();
             }
           }
+          // Blur leaves bits near the threshold, which the bit-by-bit read gets wrong: weigh
+          // each by how clearly it lies on its side.
+          const bool bit_read = r.ok;
+          if (!r.ok && soft_limits_ && measured)
+            r = code_reader_->read_soft(grey, d.corners, *soft_limits_);
+          if (!r.ok && soft_limits_ && wide) {
+            const yolotag::apriltag::CodeReading rw = code_reader_->read_soft(grey, *wide, *soft_limits_);
+            if (rw.ok) r = rw, d.corners = *wide, measured = true;
+          }
+          const bool soft_read = r.ok && !bit_read;
           // Few candidate codes tolerate more bit errors (blur, noise) at the same risk.
           if (!r.ok && map_max_hamming_ > 0 && (!at_border || measured))
             r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
           if (!r.ok) continue;  // at the border: never read through unmeasured corners
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
+          if (soft_read) {
+            // A marker that reads only softly is blurred beyond a cell: its edges' steps are
+            // pulled by the cells beside them (on the hard flights its corners were 1.0-1.3 px
+            // off, the quad 2 % too large). Its code now known, its corners are fitted to its
+            // whole blurred image instead (0.3-0.4 px there); kept only where that fit holds.
+            const yv::TemplateFit fit =
+                yv::fit_tag_template(grey, d.corners, yolotag::apriltag::family_tag_image(family_, d.id));
+            if (!fit.ok) continue;
+            d.corners = fit.corners;
+          }
           d.box = box_of(d.corners);
         }
       }
@@ -544,6 +595,8 @@ class Yolov8Detector final : public Detector {
   std::unique_ptr<yv::RegionDecoder> decoder_;
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
   yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
+  std::optional<yolotag::apriltag::SoftLimits> soft_limits_;  // none: no soft-decision read
+  std::string family_;  // the configured family
   std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
   int map_max_hamming_ = -1;  // < 0: no reading against the map
   // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and

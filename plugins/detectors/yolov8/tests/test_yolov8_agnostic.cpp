@@ -87,12 +87,15 @@ struct Result {
 
 // A detection is right when its id is a marker of the map and its corners, index by index,
 // lie within 2 px of that marker's projected corners (a wrong rotation is a marker side off).
+// defocus_sigma_px > 0: the frame blurred by a Gaussian of that sigma first.
 Result run(PluginHarness& h, const LandmarkMap& map, const Eigen::Isometry3d& world_from_camera,
-           const std::string& family = "tag36h11") {
+           const std::string& family = "tag36h11", double defocus_sigma_px = 0.0) {
   static const yolotag::apriltag::TagRenderer renderer(camera());
   const CameraModel cam = camera();
   yolotag::Frame f;
-  cv::cvtColor(renderer.render(map, family, world_from_camera), f.image, cv::COLOR_GRAY2BGR);
+  cv::Mat grey = renderer.render(map, family, world_from_camera);
+  if (defocus_sigma_px > 0) cv::GaussianBlur(grey, grey, cv::Size(), defocus_sigma_px);
+  cv::cvtColor(grey, f.image, cv::COLOR_GRAY2BGR);
   Result r;
   r.markers = static_cast<int>(map.size());
   std::map<int, bool> seen;
@@ -198,6 +201,28 @@ TEST(Yolov8Agnostic, FindsMarkersCutByTheImageEdgeWithTheirHiddenCornersPlaced) 
   ASSERT_EQ(cut_markers, 12);
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(cut_found, kCutMin);
+}
+
+TEST(Yolov8Agnostic, ReadsDefocusedMarkersTheBitReadRejects) {
+  // Defocus at the edge of what reads: ~31 px markers at sigma 2 px, ~38 px at 2.5 px. With
+  // soft_read: false (the code read bit by bit through the refined corners only) 3 of 8 read in
+  // each, by default (soft decision, then the corners fitted to the marker's blurred image) 4;
+  // every marker either reads with its right id and corners within 2 px or is not reported.
+  PluginHarness& soft = harness();
+  PluginHarness bit("plugin: yolov8\nmodel: " + kModel + "\nsoft_read: false" + kOperatingPoint, PluginKind::kDetector);
+  int n_soft = 0, n_bit = 0, wrong = 0;
+  for (const auto& [size, sigma] : std::vector<std::pair<double, double>>{{0.08, 2.0}, {0.10, 2.5}}) {
+    const LandmarkMap m = grid(300, 4, 2, size, 0.3, 15, 45.0);
+    const Result rs = run(soft, m, view(1.4, 0, 0), "tag36h11", sigma);
+    const Result rb = run(bit, m, view(1.4, 0, 0), "tag36h11", sigma);
+    std::printf("markers %.2f m, defocus sigma %.1f px: soft read %d, bit read %d of %d\n", size, sigma, rs.right,
+                rb.right, rs.markers);
+    std::printf("  worst corner: %.2f px (soft), %.2f px (bit)\n", rs.worst_corner_px, rb.worst_corner_px);
+    n_soft += rs.right, n_bit += rb.right, wrong += rs.wrong + rb.wrong;
+    for (int id : rb.right_ids) EXPECT_TRUE(rs.right_ids.count(id)) << "id " << id << " read bit by bit, not softly";
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(n_soft, n_bit);
 }
 
 TEST(Yolov8Agnostic, TheConfiguredFamilyDecidesWhatIsKept) {

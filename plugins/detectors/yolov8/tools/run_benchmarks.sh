@@ -37,6 +37,7 @@ if [ "$DETSET" = agnostic ]; then
     --detector "yolov8_hybrid_320={plugin: yolov8, model: $MODEL, input_size: [320, 192], threads: 2}"
     --detector "agnostic_448={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], threads: 2}"
     --detector "agnostic_320={plugin: yolov8, model: $AGNOSTIC, input_size: [320, 192], threads: 2}"
+    --detector "agnostic_448_bitread={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], soft_read: false, threads: 2}"
   )
 fi
 i=0

@@ -130,8 +130,7 @@ CodeReader::CodeReader(const std::string& family, int max_hamming) : family_(fam
   for (std::size_t c = 0; c < codes_.size(); ++c) all_codes_[c] = static_cast<int>(c);
 }
 
-std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
-                                         CodeReading* out) const {
+CodeReader::Samples CodeReader::sample(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const {
   CV_Assert(grey.type() == CV_8UC1 && grey.cols >= 2 && grey.rows >= 2);
   const double bs = border_start_, wb = width_at_border_;
   // In single precision, as the reference (cv2.getPerspectiveTransform on float32 points).
@@ -141,29 +140,95 @@ std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<c
   for (int i = 0; i < 4; ++i) dst[i] = cv::Point2f(static_cast<float>(corners[i].x), static_cast<float>(corners[i].y));
   const cv::Matx33d H(cv::getPerspectiveTransform(src, dst));
 
-  const std::vector<double> vals = sample_cells(grey, H, bit_cells_);
+  Samples s;
+  s.value = sample_cells(grey, H, bit_cells_);
   const std::vector<double> vin = sample_cells(grey, H, inner_), vout = sample_cells(grey, H, outer_);
   const bool rev = reversed_border_;
   const cv::Vec3d pb = rev ? fit_plane(outer_, vout) : fit_plane(inner_, vin);
   const cv::Vec3d pw = rev ? fit_plane(inner_, vin) : fit_plane(outer_, vout);
+  s.threshold.resize(s.value.size());
+  s.span.resize(s.value.size());
+  for (std::size_t i = 0; i < s.value.size(); ++i) {
+    const double blk = plane_at(pb, bit_cells_[i]), wht = plane_at(pw, bit_cells_[i]);
+    s.threshold[i] = (blk + wht) / 2;
+    s.span[i] = wht - blk;
+  }
+  return s;
+}
 
+std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                         CodeReading* out) const {
+  const Samples s = sample(grey, corners);
   std::vector<int> bits(static_cast<std::size_t>(nbits_));
-  std::vector<double> thr(bits.size());
   double contrast = 0.0;
   for (std::size_t i = 0; i < bits.size(); ++i) {
-    const double blk = plane_at(pb, bit_cells_[i]), wht = plane_at(pw, bit_cells_[i]);
-    thr[i] = (blk + wht) / 2;
-    contrast += wht - blk;
-    bits[i] = vals[i] > thr[i] ? 1 : 0;
+    contrast += s.span[i];
+    bits[i] = s.value[i] > s.threshold[i] ? 1 : 0;
   }
   contrast /= static_cast<double>(bits.size());
   out->contrast = contrast;
   if (contrast > 0) {
     double m = 0.0;
-    for (std::size_t i = 0; i < bits.size(); ++i) m += std::abs(vals[i] - thr[i]);
+    for (std::size_t i = 0; i < bits.size(); ++i) m += std::abs(s.value[i] - s.threshold[i]);
     out->margin = m / static_cast<double>(bits.size()) / std::max(std::abs(contrast), 1e-6);
   }
   return bits;
+}
+
+CodeReading CodeReader::read_soft(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                  const SoftLimits& limits) const {
+  if (!(limits.max_distance >= 0) || !(limits.min_gap >= 0))
+    throw std::invalid_argument("soft read limits must be >= 0 (max_distance " + std::to_string(limits.max_distance) +
+                                ", min_gap " + std::to_string(limits.min_gap) + ")");
+  const Samples s = sample(grey, corners);
+  const std::size_t n = s.value.size();
+  std::vector<double> level(n);
+  double contrast = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    level[i] = std::clamp((s.value[i] - s.threshold[i]) / (std::max(s.span[i], 1e-6) / 2), -1.0, 1.0);
+    contrast += s.span[i];
+  }
+  CodeReading out;
+  out.contrast = contrast / static_cast<double>(n);
+  // Per rotation, what a white and a black code bit at position i would cost.
+  double best = std::numeric_limits<double>::infinity(), second = best;
+  int best_c = -1, best_k = -1;
+  std::vector<double> cost_white(n), cost_black(n);
+  for (int k = 0; k < 4; ++k) {
+    const std::vector<int>& perm = perms_[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double z = level[static_cast<std::size_t>(perm[i])];
+      cost_white[i] = std::max(0.0, -z);
+      cost_black[i] = std::max(0.0, z);
+    }
+    for (std::size_t c = 0; c < codes_.size(); ++c) {
+      const std::uint64_t code = codes_[c];
+      double d = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+        d += ((code >> (n - 1 - i)) & 1u) ? cost_white[i] : cost_black[i];
+      if (d < best) {
+        second = best;
+        best = d, best_c = static_cast<int>(c), best_k = k;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+  }
+  out.soft_distance = best;
+  out.soft_gap = second - best;
+  out.ok = out.contrast > 0 && best_c >= 0 && best <= limits.max_distance && out.soft_gap >= limits.min_gap;
+  if (out.ok) out.id = best_c, out.rotation = best_k;
+  return out;
+}
+
+std::optional<SoftLimits> CodeReader::default_soft_limits(const std::string& family) {
+  if (!has_square_border(family))
+    throw std::invalid_argument("code reading needs a square-border family; '" + family + "' is not one of " +
+                                join_names(square_border_family_names()));
+  if (family == "tag36h11") return SoftLimits{2.5, 2.0};
+  if (family == "tag25h9") return SoftLimits{1.0, 2.0};
+  if (family == "tagStandard41h12") return SoftLimits{2.5, 1.5};
+  return std::nullopt;
 }
 
 std::uint64_t CodeReader::word_at(const std::vector<int>& bits, int k) const {

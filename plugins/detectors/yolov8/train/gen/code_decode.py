@@ -94,9 +94,8 @@ def fit_plane(cells, values):
     return coef
 
 
-def decode(grey, corners, family, max_hamming=2):
-    """grey: HxW uint8; corners [4, 2] (TL, TR, BR, BL). Returns a dict: ok, id, rotation,
-    hamming, margin (mean |sample - threshold| over the bits / (white - black)), bits."""
+def sample(grey, corners, family):
+    """The bits' samples and, per bit, the threshold and white - black of the two rings' planes."""
     L = layout(family)
     H = homography(corners, L["bs"], L["wb"])
     bit_cells = np.stack([L["bx"], L["by"]], 1)
@@ -109,8 +108,15 @@ def decode(grey, corners, family, max_hamming=2):
     pb, pw = fit_plane(black_cells, black_v), fit_plane(white_cells, white_v)
     q = np.c_[np.ones(len(bit_cells)), bit_cells[:, 0] + 0.5, bit_cells[:, 1] + 0.5]
     blk, wht = q @ pb, q @ pw
-    thr = (blk + wht) / 2
-    contrast = float(np.mean(wht - blk))
+    return vals, (blk + wht) / 2, wht - blk
+
+
+def decode(grey, corners, family, max_hamming=2):
+    """grey: HxW uint8; corners [4, 2] (TL, TR, BR, BL). Returns a dict: ok, id, rotation,
+    hamming, margin (mean |sample - threshold| over the bits / (white - black)), bits."""
+    L = layout(family)
+    vals, thr, span = sample(grey, corners, family)
+    contrast = float(np.mean(span))
     bits = (vals > thr).astype(np.uint8)
     margin = float(np.mean(np.abs(vals - thr)) / max(abs(contrast), 1e-6)) if contrast > 0 else 0.0
     best = (10 ** 9, -1, -1)
@@ -124,3 +130,24 @@ def decode(grey, corners, family, max_hamming=2):
     ok = contrast > 0 and ham <= max_hamming
     return dict(ok=bool(ok), id=idx if ok else -1, rotation=rot if ok else -1, hamming=ham, margin=margin,
                 contrast=contrast, bits="".join(map(str, bits)))
+
+
+def soft_decode(grey, corners, family, max_distance, min_gap):
+    """Soft-decision reading: each bit's sample as a level z in [-1, 1] (-1 black, +1 white:
+    (sample - threshold) / half of white - black there, clipped), and a code's distance the sum,
+    over the bits, of how far each level lies on the wrong side (max(0, -z) where the code has
+    white, max(0, z) where black). A bit read clearly wrong costs 1 as in the Hamming distance; one
+    blur left near the threshold costs little. The nearest (code, rotation) is accepted when its
+    distance is at most max_distance, the next nearest pair is at least min_gap further, and the
+    mean contrast is positive. Returns a dict: ok, id, rotation, distance, gap."""
+    L = layout(family)
+    vals, thr, span = sample(grey, corners, family)
+    z = np.clip((vals - thr) / (np.maximum(span, 1e-6) / 2), -1.0, 1.0)
+    sign = 2.0 * L["code_bits"] - 1.0  # ncodes x nbits: +1 white, -1 black
+    d = np.stack([np.maximum(0.0, -sign * z[L["perms"][k]][None]).sum(1) for k in range(4)], 1)  # ncodes x 4
+    flat = np.argsort(d, axis=None, kind="stable")
+    i, k = np.unravel_index(flat[0], d.shape)
+    best, second = float(d[i, k]), float(d.flat[flat[1]])
+    ok = float(np.mean(span)) > 0 and best <= max_distance and second - best >= min_gap
+    return dict(ok=bool(ok), id=int(i) if ok else -1, rotation=int(k) if ok else -1, distance=best,
+                gap=second - best)

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,19 @@ struct CodeReading {
   // corners are then given[(i + k) % 4] for i = 0..3 (0 when the corners came in the tag's
   // order). -1 unless ok.
   int rotation = -1;
-  int hamming = 0;        // of the best match (also when rejected)
+  int hamming = 0;        // read, read_among: of the best match (also when rejected)
   double contrast = 0.0;  // mean white - black at the bits (grey levels)
   double margin = 0.0;    // mean |sample - threshold| / contrast over the bits
+  // read_soft only: the soft distance of the nearest (code, rotation), and how much further the
+  // next nearest pair lies.
+  double soft_distance = 0.0;
+  double soft_gap = 0.0;
+};
+
+// Acceptance of a soft-decision read (CodeReader::read_soft).
+struct SoftLimits {
+  double max_distance = 0.0;  // the nearest code's soft distance at most this
+  double min_gap = 0.0;       // the next nearest (code, rotation) at least this much further
 };
 
 class CodeReader {
@@ -52,6 +63,22 @@ class CodeReader {
   // Ids outside the family are ignored.
   CodeReading read_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, const std::vector<int>& ids,
                          int max_hamming) const;
+
+  // Soft-decision reading, for crops the bit-by-bit read rejects (blur leaves bits near the
+  // threshold). Each bit's sample becomes a level z in [-1, 1]: (sample - threshold) / half of
+  // white - black there, clipped. A code's soft distance is the sum over the bits of how far the
+  // level lies on the wrong side (max(0, -z) where the code has white, max(0, z) where black): a
+  // bit read clearly wrong costs 1 as in the Hamming distance, one left near the threshold little.
+  // Accepted (ok) when the nearest (code, rotation) is within limits.max_distance, every other
+  // pair at least limits.min_gap further, and white brighter than black. Reference:
+  // code_decode.py soft_decode. Throws std::invalid_argument for negative limits.
+  CodeReading read_soft(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, const SoftLimits& limits) const;
+  // The limits chosen for `family` on a validation chunk by train/gen/calibrate_soft_decode.py
+  // (the most markers read with no random quad, one-cell-shifted quad or other family's marker
+  // accepted, with a step of room): tag36h11 2.5 / 2, tag25h9 1 / 2, tagStandard41h12 2.5 / 1.5.
+  // None for tag16h5: its 30 short codes are too close for any limit to read more than the
+  // Hamming read without accepting random quads. Throws like the constructor.
+  static std::optional<SoftLimits> default_soft_limits(const std::string& family);
 
   // The corners in the tag's own order for a reading: given[(i + rotation) % 4].
   static std::array<cv::Point2d, 4> tag_corners(const std::array<cv::Point2d, 4>& given, int rotation);
@@ -85,6 +112,11 @@ class CodeReader {
   std::vector<cv::Point2i> inner_, outer_;     // the rings just inside / outside the square's edge
   std::vector<std::uint64_t> codes_;
 
+  // Per code bit (sampled order): its sample, the threshold there, and white - black there.
+  struct Samples {
+    std::vector<double> value, threshold, span;
+  };
+  Samples sample(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const;
   // The bits sampled through the corners (sampled order) and the reading's contrast and margin.
   std::vector<int> sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, CodeReading* out) const;
   // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and

@@ -1,0 +1,270 @@
+#include "template_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace yolotag::yolov8 {
+namespace {
+
+constexpr int kPadCells = 2;       // the tag image grown by its outer ring's colour, for the blur's reach
+constexpr int kPixelsPerCell = 4;  // resolution of the blurred template
+
+// The tag image (0..1) and the indicator of what lies beyond it (1 there), padded, upsampled and
+// blurred: smooth functions of the place on the tag, so the model's pixels move smoothly with the
+// corners. Beyond the tag image is whatever the marker is stuck on (a wider margin, a wall): the
+// model gives it a level of its own, fitted like the gain and offset. The blur is an elliptic
+// Gaussian (sigmas along and across direction theta, in cells): motion blur is a streak, and an
+// isotropic Gaussian in its place pulls the corners by up to half a pixel at 7 px streaks. It is
+// applied axis-aligned to a copy of the template turned by -theta.
+class BlurredTemplate {
+ public:
+  BlurredTemplate(const cv::Mat& sharp, double sigma_along, double sigma_across, double theta) {
+    const int n = sharp.cols;
+    const int d = static_cast<int>(std::ceil(n * 1.4143)) + 2;
+    c_ = (n - 1) / 2.0, c2_ = (d - 1) / 2.0;
+    cos_ = std::cos(theta), sin_ = std::sin(theta);
+    // template pixel P -> canvas Q = R(-theta) (P - c) + c2
+    const cv::Matx23d M(cos_, sin_, c2_ - cos_ * c_ - sin_ * c_, -sin_, cos_, c2_ + sin_ * c_ - cos_ * c_);
+    cv::Mat turned;
+    cv::warpAffine(sharp, turned, M, cv::Size(d, d), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 1));
+    const double sx = std::max(sigma_along * kPixelsPerCell, 0.3), sy = std::max(sigma_across * kPixelsPerCell, 0.3);
+    cv::GaussianBlur(turned, image_, cv::Size(), sx, sy, cv::BORDER_REPLICATE);
+  }
+  // Values (tag, beyond) at cell coordinates (x, y) of the tag image (cell edges at integers).
+  cv::Vec2f at(double x, double y) const {
+    const double px = (x + kPadCells) * kPixelsPerCell - 0.5 - c_, py = (y + kPadCells) * kPixelsPerCell - 0.5 - c_;
+    const double qx = cos_ * px + sin_ * py + c2_, qy = -sin_ * px + cos_ * py + c2_;
+    const double cx = std::clamp(qx, 0.0, image_.cols - 1.001), cy = std::clamp(qy, 0.0, image_.rows - 1.001);
+    const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
+    const float fx = static_cast<float>(cx - x0), fy = static_cast<float>(cy - y0);
+    const cv::Vec2f* r0 = image_.ptr<cv::Vec2f>(y0);
+    const cv::Vec2f* r1 = image_.ptr<cv::Vec2f>(y0 + 1);
+    return r0[x0] * ((1 - fx) * (1 - fy)) + r0[x0 + 1] * (fx * (1 - fy)) + r1[x0] * ((1 - fx) * fy) +
+           r1[x0 + 1] * (fx * fy);
+  }
+
+ private:
+  cv::Mat image_;  // CV_32FC2, the turned canvas, blurred
+  double c_ = 0, c2_ = 0, cos_ = 1, sin_ = 0;
+};
+
+// A covariance's sigmas (along its major axis, across it) and the major axis' direction.
+struct Ellipse {
+  double along, across, theta;
+};
+Ellipse ellipse_of(double xx, double yy, double xy) {
+  const double mean = (xx + yy) / 2, r = std::hypot((xx - yy) / 2, xy);
+  return {std::sqrt(std::max(mean + r, 0.0)), std::sqrt(std::max(mean - r, 0.0)), 0.5 * std::atan2(2 * xy, xx - yy)};
+}
+
+// The covariance kept positive definite (a step of the fit may leave it).
+void keep_positive(double* xx, double* yy, double* xy) {
+  *xx = std::max(*xx, 1e-4), *yy = std::max(*yy, 1e-4);
+  const double lim = 0.99 * std::sqrt(*xx * *yy);
+  *xy = std::clamp(*xy, -lim, lim);
+}
+
+// Cell coordinates of the tag image -> frame pixels, through the corners of the square.
+cv::Matx33d homography(const std::array<cv::Point2d, 4>& corners, const yolotag::apriltag::TagImage& tag) {
+  const float bs = static_cast<float>(tag.border_start), wb = static_cast<float>(tag.width_at_border);
+  const cv::Point2f src[4] = {{bs, bs}, {bs + wb, bs}, {bs + wb, bs + wb}, {bs, bs + wb}};
+  cv::Point2f dst[4];
+  for (int i = 0; i < 4; ++i) dst[i] = cv::Point2f(static_cast<float>(corners[i].x), static_cast<float>(corners[i].y));
+  return cv::Matx33d(cv::getPerspectiveTransform(src, dst));
+}
+
+cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
+  const double w = H(2, 0) * x + H(2, 1) * y + H(2, 2);
+  return {(H(0, 0) * x + H(0, 1) * y + H(0, 2)) / w, (H(1, 0) * x + H(1, 1) * y + H(1, 2)) / w};
+}
+
+struct Params {
+  static constexpr int kCount = 11;
+  // corners x0 y0 .. x3 y3, then the blur's covariance in cells^2: xx, yy, xy (smooth also where
+  // the blur is round, which sigmas and a direction are not)
+  std::array<double, kCount> v{};
+  std::array<cv::Point2d, 4> corners() const {
+    return {cv::Point2d(v[0], v[1]), cv::Point2d(v[2], v[3]), cv::Point2d(v[4], v[5]), cv::Point2d(v[6], v[7])};
+  }
+};
+
+class Problem {
+ public:
+  Problem(const cv::Mat& grey, const yolotag::apriltag::TagImage& tag, double edge_cells)
+      : grey_(grey), tag_(tag), edge_(edge_cells) {
+    cv::Mat cells, beyond(tag.cells.size(), CV_32F, cv::Scalar(0));
+    tag.cells.convertTo(cells, CV_32F, 1.0 / 255.0);
+    cv::copyMakeBorder(cells, cells, kPadCells, kPadCells, kPadCells, kPadCells, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::copyMakeBorder(beyond, beyond, kPadCells, kPadCells, kPadCells, kPadCells, cv::BORDER_CONSTANT, cv::Scalar(1));
+    cv::Mat both;
+    cv::merge(std::vector<cv::Mat>{cells, beyond}, both);
+    cv::resize(both, sharp_, cv::Size(), kPixelsPerCell, kPixelsPerCell, cv::INTER_NEAREST);
+  }
+
+  // The frame pixels fitted with corners p: those whose place on the tag lies inside the tag
+  // image less edge_ cells. False when the tag image leaves the frame or covers too few pixels.
+  bool select_pixels(const Params& p) {
+    const cv::Matx33d H = homography(p.corners(), tag_);
+    const cv::Matx33d Hinv = H.inv();
+    const double tw = tag_.total_width;
+    double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+    for (const auto& [cx, cy] : {std::pair{0.0, 0.0}, {tw, 0.0}, {tw, tw}, {0.0, tw}}) {
+      const cv::Point2d q = apply(H, cx, cy);
+      x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+    }
+    if (x0 < 0 || y0 < 0 || x1 > grey_.cols - 1 || y1 > grey_.rows - 1) return false;
+    pixels_.clear();
+    values_.clear();
+    for (int y = static_cast<int>(std::floor(y0)); y <= static_cast<int>(std::ceil(y1)); ++y)
+      for (int x = static_cast<int>(std::floor(x0)); x <= static_cast<int>(std::ceil(x1)); ++x) {
+        const cv::Point2d u = apply(Hinv, x, y);
+        if (u.x < edge_ || u.y < edge_ || u.x > tw - edge_ || u.y > tw - edge_) continue;
+        pixels_.emplace_back(x, y);
+        values_.push_back(grey_.at<std::uint8_t>(y, x));
+      }
+    if (pixels_.size() < 16) return false;
+    double mean = 0, var = 0;
+    for (double v : values_) mean += v;
+    mean /= static_cast<double>(values_.size());
+    for (double v : values_) var += (v - mean) * (v - mean);
+    variance_ = var / static_cast<double>(values_.size());
+    return variance_ > 1.0;
+  }
+
+  // Residuals (frame - offset - gain * tag - level * beyond) at the selected pixels, the three
+  // solved by least squares; their sum of squares.
+  double residuals(const Params& p, std::vector<double>* r) const {
+    // The corners' derivatives share one blur: it depends on the blur's parameters only.
+    const std::array<double, 3> blur = {p.v[8], p.v[9], p.v[10]};
+    if (!cached_ || cached_blur_ != blur) {
+      const Ellipse e = ellipse_of(blur[0], blur[1], blur[2]);
+      cached_.emplace(sharp_, e.along, e.across, e.theta);
+      cached_blur_ = blur;
+    }
+    const BlurredTemplate& t = *cached_;
+    const cv::Matx33d Hinv = homography(p.corners(), tag_).inv();
+    std::vector<cv::Vec2f> m(pixels_.size());
+    cv::Matx33d AtA = cv::Matx33d::zeros();
+    cv::Vec3d Atb(0, 0, 0);
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
+      m[i] = t.at(u.x, u.y);
+      const cv::Vec3d a(1.0, m[i][0], m[i][1]);
+      AtA += a * a.t();
+      Atb += a * values_[i];
+    }
+    cv::Vec3d coef(0, 0, 0);
+    cv::solve(AtA, Atb, coef, cv::DECOMP_SVD);
+    r->resize(pixels_.size());
+    double cost = 0;
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      (*r)[i] = values_[i] - coef[0] - coef[1] * m[i][0] - coef[2] * m[i][1];
+      cost += (*r)[i] * (*r)[i];
+    }
+    return cost;
+  }
+
+  double variance() const { return variance_; }
+  std::size_t size() const { return pixels_.size(); }
+
+ private:
+  const cv::Mat& grey_;
+  const yolotag::apriltag::TagImage& tag_;
+  double edge_;
+  cv::Mat sharp_;
+  std::vector<cv::Point> pixels_;
+  std::vector<double> values_;
+  double variance_ = 0;
+  mutable std::optional<BlurredTemplate> cached_;
+  mutable std::array<double, 3> cached_blur_{};
+};
+
+double side_of(const std::array<cv::Point2d, 4>& c) {
+  double s = 0;
+  for (int i = 0; i < 4; ++i) s += cv::norm(c[static_cast<std::size_t>((i + 1) % 4)] - c[static_cast<std::size_t>(i)]);
+  return s / 4;
+}
+
+}  // namespace
+
+TemplateFit fit_tag_template(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                             const yolotag::apriltag::TagImage& tag, const TemplateFitOptions& o) {
+  CV_Assert(grey.type() == CV_8UC1);
+  TemplateFit out;
+  out.corners = corners;
+  const double side = side_of(corners);
+  if (!(side > 2.0)) return out;
+  const double cell_px = side / tag.width_at_border;
+  Params p;
+  for (int i = 0; i < 4; ++i) p.v[2 * i] = corners[i].x, p.v[2 * i + 1] = corners[i].y;
+  const double s0 = o.initial_sigma_px / cell_px;
+  p.v[8] = p.v[9] = s0 * s0;
+  p.v[10] = 0.0;
+  Problem prob(grey, tag, o.edge_cells);
+  if (!prob.select_pixels(p)) return out;
+
+  std::vector<double> r, r2;
+  double cost = prob.residuals(p, &r);
+  double lambda = 1e-3;
+  const std::array<double, Params::kCount> step = {0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.005, 0.005, 0.005};
+  int it = 0;
+  for (; it < o.max_iterations; ++it) {
+    // Jacobian by forward differences; the fitted pixels stay those of this iteration's start.
+    const std::size_t n = r.size();
+    cv::Mat J(static_cast<int>(n), Params::kCount, CV_64F);
+    for (int k = 0; k < Params::kCount; ++k) {
+      Params q = p;
+      q.v[static_cast<std::size_t>(k)] += step[static_cast<std::size_t>(k)];
+      prob.residuals(q, &r2);
+      for (std::size_t i = 0; i < n; ++i)
+        J.at<double>(static_cast<int>(i), k) = (r2[i] - r[i]) / step[static_cast<std::size_t>(k)];
+    }
+    const cv::Mat rv(static_cast<int>(n), 1, CV_64F, r.data());
+    const cv::Mat JtJ = J.t() * J, Jtr = J.t() * rv;
+    bool improved = false;
+    double moved = 0;
+    for (int tries = 0; tries < 6 && !improved; ++tries) {
+      cv::Mat A = JtJ.clone();
+      // Damped, with a floor for a parameter the pixels say nothing about.
+      const double floor = 1e-9 * cv::trace(JtJ)[0];
+      for (int k = 0; k < Params::kCount; ++k) A.at<double>(k, k) = A.at<double>(k, k) * (1.0 + lambda) + floor;
+      cv::Mat delta;
+      if (!cv::solve(A, -Jtr, delta, cv::DECOMP_CHOLESKY)) {
+        lambda *= 10;
+        continue;
+      }
+      Params q = p;
+      for (int k = 0; k < Params::kCount; ++k) q.v[static_cast<std::size_t>(k)] += delta.at<double>(k);
+      keep_positive(&q.v[8], &q.v[9], &q.v[10]);
+      const double c = prob.residuals(q, &r2);
+      if (c < cost) {
+        moved = 0;
+        for (int k = 0; k < 8; ++k) moved = std::max(moved, std::abs(delta.at<double>(k)));
+        p = q, cost = c, r = r2, improved = true;
+        lambda = std::max(lambda / 3, 1e-7);
+      } else {
+        lambda *= 4;
+      }
+    }
+    if (!improved || moved < 0.005) break;  // px
+  }
+  out.iterations = it + 1;
+  const std::array<cv::Point2d, 4> fitted = p.corners();
+  const double px_per_cell = side_of(fitted) / tag.width_at_border;
+  const Ellipse blur = ellipse_of(p.v[8], p.v[9], p.v[10]);
+  out.sigma_px = blur.along * px_per_cell;
+  out.sigma_minor_px = blur.across * px_per_cell;
+  out.explained = 1.0 - cost / static_cast<double>(r.size()) / prob.variance();
+  double move = 0;
+  for (int i = 0; i < 4; ++i) move = std::max(move, cv::norm(fitted[static_cast<std::size_t>(i)] - corners[static_cast<std::size_t>(i)]));
+  out.ok = move <= o.max_move_fraction * side && out.sigma_px <= o.max_sigma_px &&
+           out.explained >= o.min_explained;
+  if (out.ok) out.corners = fitted;
+  return out;
+}
+
+}  // namespace yolotag::yolov8

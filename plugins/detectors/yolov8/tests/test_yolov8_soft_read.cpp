@@ -1,0 +1,147 @@
+// The soft-decision code read (CodeReader::read_soft) against its Python reference
+// (train/gen/code_decode.py soft_decode) on the fixtures of tests/data/code_decode
+// (soft_reference.txt, written by train/gen/make_soft_decode_fixtures.py): the crops of the bit
+// read's test and blurred crops the bit read rejects through their true corners.
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "yolotag/apriltag/code_reader.hpp"
+
+namespace ya = yolotag::apriltag;
+
+namespace {
+
+const std::string kDir = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/code_decode/";
+
+struct Fixture {
+  std::string file, family;
+  int expected_id = -1, expected_rotation = -1;
+  std::array<cv::Point2d, 4> corners{};
+  int ref_ok = 0, ref_id = -1, ref_rotation = -1;  // the Python reference's result
+  double ref_distance = 0, ref_gap = 0;
+};
+
+std::vector<Fixture> load() {
+  std::ifstream in(kDir + "soft_reference.txt");
+  if (!in) ADD_FAILURE() << "cannot open " << kDir + "soft_reference.txt";
+  std::vector<Fixture> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    Fixture f;
+    std::string bar;
+    ss >> f.file >> f.family >> f.expected_id >> f.expected_rotation;
+    for (auto& c : f.corners) ss >> c.x >> c.y;
+    ss >> bar >> f.ref_ok >> f.ref_id >> f.ref_rotation >> f.ref_distance >> f.ref_gap;
+    if (!ss || bar != "|") ADD_FAILURE() << "unreadable fixture line: " << line;
+    out.push_back(f);
+  }
+  return out;
+}
+
+cv::Mat image(const Fixture& f) {
+  cv::Mat g = cv::imread(kDir + f.file, cv::IMREAD_GRAYSCALE);
+  if (g.empty()) ADD_FAILURE() << "cannot read " << kDir + f.file;
+  return g;
+}
+
+// The limits the reference used: the family's default, 0 / 0 where it has none (tag16h5).
+ya::SoftLimits limits_of(const std::string& family) {
+  return ya::CodeReader::default_soft_limits(family).value_or(ya::SoftLimits{0.0, 0.0});
+}
+
+bool blurred(const Fixture& f) { return f.file.rfind("motionblur_", 0) == 0 || f.file.rfind("defocus_", 0) == 0; }
+
+TEST(SoftRead, AgreesWithThePythonReferenceOnEveryFixture) {
+  const std::vector<Fixture> fx = load();
+  ASSERT_EQ(fx.size(), 13u);
+  for (const Fixture& f : fx) {
+    const ya::CodeReader reader(f.family, 2);
+    const ya::CodeReading r = reader.read_soft(image(f), f.corners, limits_of(f.family));
+    EXPECT_EQ(r.ok, f.ref_ok == 1) << f.file;
+    EXPECT_EQ(r.id, f.ref_id) << f.file;
+    EXPECT_EQ(r.rotation, f.ref_rotation) << f.file;
+    EXPECT_NEAR(r.soft_distance, f.ref_distance, 1e-3) << f.file;
+    EXPECT_NEAR(r.soft_gap, f.ref_gap, 1e-3) << f.file;
+    // And what the fixture expects (the reference could be wrong too).
+    if (f.expected_id >= 0) {
+      EXPECT_TRUE(r.ok) << f.file;
+      EXPECT_EQ(r.id, f.expected_id) << f.file;
+      EXPECT_EQ(r.rotation, f.expected_rotation) << f.file;
+    } else {
+      EXPECT_FALSE(r.ok) << f.file << " (a wrong code must be rejected)";
+      EXPECT_EQ(r.id, -1) << f.file;
+    }
+  }
+}
+
+TEST(SoftRead, ReadsBlurredCropsTheBitReadRejects) {
+  int n = 0;
+  for (const Fixture& f : load()) {
+    if (!blurred(f)) continue;
+    ++n;
+    const ya::CodeReader reader(f.family, 2);
+    const cv::Mat g = image(f);
+    const ya::CodeReading bit = reader.read(g, f.corners);
+    EXPECT_FALSE(bit.ok) << f.file << ": the bit read should reject it (Hamming " << bit.hamming << ")";
+    EXPECT_GT(bit.hamming, 2) << f.file;
+    const ya::CodeReading soft = reader.read_soft(g, f.corners, limits_of(f.family));
+    EXPECT_TRUE(soft.ok) << f.file << " distance " << soft.soft_distance << " gap " << soft.soft_gap;
+    EXPECT_EQ(soft.id, f.expected_id) << f.file;
+    EXPECT_EQ(soft.rotation, 0) << f.file;
+    // Blur costs distance: not a perfect read, but far nearer the right code than any other.
+    EXPECT_GT(soft.soft_distance, 0.1) << f.file;
+    EXPECT_GT(soft.soft_gap, 3.0) << f.file;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+TEST(SoftRead, RejectsTheWrongCodeCornersOffTheMarkerAndInvertedContrast) {
+  const std::vector<Fixture> fx = load();
+  const ya::CodeReader reader("tag36h11", 2);
+  const ya::SoftLimits lim = limits_of("tag36h11");
+  for (const Fixture& f : fx) {
+    if (f.family != "tag36h11") continue;
+    const cv::Mat g = image(f);
+    if (f.expected_id < 0) {
+      // Its bits are clean and 7 from every code: the soft distance is the Hamming distance.
+      const ya::CodeReading r = reader.read_soft(g, f.corners, lim);
+      EXPECT_FALSE(r.ok);
+      EXPECT_NEAR(r.soft_distance, 7.0, 0.05);
+      continue;
+    }
+    std::array<cv::Point2d, 4> off = f.corners;
+    const cv::Point2d shift = (f.corners[1] - f.corners[0]) * 0.25;  // two of the eight cells
+    for (auto& c : off) c += shift;
+    EXPECT_FALSE(reader.read_soft(g, off, lim).ok) << f.file << " read through corners two cells off";
+    const cv::Mat inverted = 255 - g;
+    const ya::CodeReading inv = reader.read_soft(inverted, f.corners, lim);
+    EXPECT_FALSE(inv.ok) << f.file << " inverted";
+    EXPECT_LT(inv.contrast, 0) << f.file;
+  }
+}
+
+TEST(SoftRead, TheLimitsAreTheFamilysAndRefuseNonsense) {
+  const std::optional<ya::SoftLimits> l36 = ya::CodeReader::default_soft_limits("tag36h11");
+  ASSERT_TRUE(l36.has_value());
+  EXPECT_DOUBLE_EQ(l36->max_distance, 2.5);
+  EXPECT_DOUBLE_EQ(l36->min_gap, 2.0);
+  EXPECT_TRUE(ya::CodeReader::default_soft_limits("tagStandard41h12").has_value());
+  EXPECT_TRUE(ya::CodeReader::default_soft_limits("tag25h9").has_value());
+  EXPECT_FALSE(ya::CodeReader::default_soft_limits("tag16h5").has_value());
+  EXPECT_THROW(ya::CodeReader::default_soft_limits("tagCircle21h7"), std::invalid_argument);
+  const Fixture f = load().front();
+  const ya::CodeReader reader(f.family, 2);
+  EXPECT_THROW(reader.read_soft(image(f), f.corners, ya::SoftLimits{-1.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(reader.read_soft(image(f), f.corners, ya::SoftLimits{2.0, std::nan("")}), std::invalid_argument);
+}
+
+}  // namespace

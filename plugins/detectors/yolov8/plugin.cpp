@@ -45,6 +45,10 @@ namespace {
 using namespace yolotag;
 namespace yv = yolotag::yolov8;
 
+// A softly read marker's fitted corners replace its edges' when the fitted blur's sigma is at
+// least this many cells: then +-2 sigma of each edge's step reaches the cells beside it.
+constexpr double kFitMinBlurCells = 0.25;
+
 class Yolov8Detector final : public Detector {
  public:
   static ParamSchema schema() {
@@ -505,14 +509,16 @@ class Yolov8Detector final : public Detector {
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
           if (soft_read) {
-            // A marker that reads only softly is blurred beyond a cell: its edges' steps are
-            // pulled by the cells beside them (on the hard flights its corners were 1.0-1.3 px
-            // off, the quad 2 % too large). Its code now known, its corners are fitted to its
-            // whole blurred image instead (0.3-0.4 px there); kept only where that fit holds.
+            // A marker that reads only softly is mostly blurred across its cells: its edges'
+            // steps are pulled by the cells beside them (on the hard flights its corners were
+            // 1.0-1.3 px off, the quad 2 % too large). Its code now known, its corners are fitted
+            // to its whole blurred image instead (0.2-0.3 px there); dropped where that fit does
+            // not hold. Where the fit finds the blur small against a cell (a large marker read
+            // softly for noise or glare), the edges' steps are the edges: they stay.
             const yv::TemplateFit fit =
                 yv::fit_tag_template(grey, d.corners, yolotag::apriltag::family_tag_image(family_, d.id));
             if (!fit.ok) continue;
-            d.corners = fit.corners;
+            if (fit.sigma_cells >= kFitMinBlurCells) d.corners = fit.corners;
           }
           d.box = box_of(d.corners);
         }

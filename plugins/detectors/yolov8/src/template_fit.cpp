@@ -12,6 +12,7 @@ namespace {
 
 constexpr int kPadCells = 2;       // the tag image grown by its outer ring's colour, for the blur's reach
 constexpr int kPixelsPerCell = 4;  // resolution of the blurred template
+constexpr int kLighting = 7;       // offset plane (3), gain plane (3), level beyond the tag (1)
 
 // The tag image (0..1) and the indicator of what lies beyond it (1 there), padded, upsampled and
 // blurred: smooth functions of the place on the tag, so the model's pixels move smoothly with the
@@ -106,7 +107,7 @@ class Problem {
   }
 
   // The frame pixels fitted with corners p: those whose place on the tag lies inside the tag
-  // image less edge_ cells. False when the tag image leaves the frame or covers too few pixels.
+  // image less edge_ cells. False when they are too few or all alike.
   bool select_pixels(const Params& p) {
     const cv::Matx33d H = homography(p.corners(), tag_);
     const cv::Matx33d Hinv = H.inv();
@@ -116,17 +117,22 @@ class Problem {
       const cv::Point2d q = apply(H, cx, cy);
       x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
     }
-    if (x0 < 0 || y0 < 0 || x1 > grey_.cols - 1 || y1 > grey_.rows - 1) return false;
+    // A marker partly outside the frame is fitted on its pixels inside; a large one on every
+    // stride-th pixel (about 3 per cell across), which costs the fit nothing of its accuracy.
+    const int stride = std::max(1, static_cast<int>(std::sqrt((x1 - x0) * (y1 - y0)) / tw / 3));
+    const int xa = std::max(0, static_cast<int>(std::floor(x0))), ya = std::max(0, static_cast<int>(std::floor(y0)));
+    const int xb = std::min(grey_.cols - 1, static_cast<int>(std::ceil(x1)));
+    const int yb = std::min(grey_.rows - 1, static_cast<int>(std::ceil(y1)));
     pixels_.clear();
     values_.clear();
-    for (int y = static_cast<int>(std::floor(y0)); y <= static_cast<int>(std::ceil(y1)); ++y)
-      for (int x = static_cast<int>(std::floor(x0)); x <= static_cast<int>(std::ceil(x1)); ++x) {
+    for (int y = ya; y <= yb; y += stride)
+      for (int x = xa; x <= xb; x += stride) {
         const cv::Point2d u = apply(Hinv, x, y);
         if (u.x < edge_ || u.y < edge_ || u.x > tw - edge_ || u.y > tw - edge_) continue;
         pixels_.emplace_back(x, y);
         values_.push_back(grey_.at<std::uint8_t>(y, x));
       }
-    if (pixels_.size() < 16) return false;
+    if (pixels_.size() < 64) return false;
     double mean = 0, var = 0;
     for (double v : values_) mean += v;
     mean /= static_cast<double>(values_.size());
@@ -135,8 +141,9 @@ class Problem {
     return variance_ > 1.0;
   }
 
-  // Residuals (frame - offset - gain * tag - level * beyond) at the selected pixels, the three
-  // solved by least squares; their sum of squares.
+  // Residuals (frame - model) at the selected pixels, the model's lighting solved by least
+  // squares: offset and gain each a plane over the tag (a lighting gradient, glare across a
+  // large marker), plus the level of what lies beyond the tag image; their sum of squares.
   double residuals(const Params& p, std::vector<double>* r) const {
     // The corners' derivatives share one blur: it depends on the blur's parameters only.
     const std::array<double, 3> blur = {p.v[8], p.v[9], p.v[10]};
@@ -147,22 +154,24 @@ class Problem {
     }
     const BlurredTemplate& t = *cached_;
     const cv::Matx33d Hinv = homography(p.corners(), tag_).inv();
-    std::vector<cv::Vec2f> m(pixels_.size());
-    cv::Matx33d AtA = cv::Matx33d::zeros();
-    cv::Vec3d Atb(0, 0, 0);
+    const double tw = tag_.total_width;
+    std::vector<cv::Vec<double, kLighting>> basis(pixels_.size());
+    cv::Matx<double, kLighting, kLighting> AtA = cv::Matx<double, kLighting, kLighting>::zeros();
+    cv::Vec<double, kLighting> Atb = cv::Vec<double, kLighting>::all(0.0);
     for (std::size_t i = 0; i < pixels_.size(); ++i) {
       const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
-      m[i] = t.at(u.x, u.y);
-      const cv::Vec3d a(1.0, m[i][0], m[i][1]);
-      AtA += a * a.t();
-      Atb += a * values_[i];
+      const cv::Vec2f m = t.at(u.x, u.y);
+      const double x = u.x / tw - 0.5, y = u.y / tw - 0.5;
+      basis[i] = cv::Vec<double, kLighting>(1.0, x, y, m[0], m[0] * x, m[0] * y, m[1]);
+      AtA += basis[i] * basis[i].t();
+      Atb += basis[i] * values_[i];
     }
-    cv::Vec3d coef(0, 0, 0);
+    cv::Vec<double, kLighting> coef;
     cv::solve(AtA, Atb, coef, cv::DECOMP_SVD);
     r->resize(pixels_.size());
     double cost = 0;
     for (std::size_t i = 0; i < pixels_.size(); ++i) {
-      (*r)[i] = values_[i] - coef[0] - coef[1] * m[i][0] - coef[2] * m[i][1];
+      (*r)[i] = values_[i] - basis[i].dot(coef);
       cost += (*r)[i] * (*r)[i];
     }
     return cost;
@@ -258,6 +267,7 @@ TemplateFit fit_tag_template(const cv::Mat& grey, const std::array<cv::Point2d, 
   const Ellipse blur = ellipse_of(p.v[8], p.v[9], p.v[10]);
   out.sigma_px = blur.along * px_per_cell;
   out.sigma_minor_px = blur.across * px_per_cell;
+  out.sigma_cells = blur.along;
   out.explained = 1.0 - cost / static_cast<double>(r.size()) / prob.variance();
   double move = 0;
   for (int i = 0; i < 4; ++i) move = std::max(move, cv::norm(fitted[static_cast<std::size_t>(i)] - corners[static_cast<std::size_t>(i)]));

@@ -6,8 +6,8 @@
 // whole appearance is known up to blur and lighting, so the corners can instead be fitted to it:
 // the family's image of the tag (every cell, the margin ring included), mapped into the frame
 // through the homography of the four corners and blurred by an elliptic Gaussian (defocus and
-// motion streaks), against the frame's pixels, with gain, offset and the level of what lies
-// beyond the tag image solved in closed form. The blur's two sigmas and direction are fitted with
+// motion streaks), against the frame's pixels, with the lighting (offset and gain, each a plane
+// across the tag) and the level of what lies beyond the tag image solved in closed form. The blur's two sigmas and direction are fitted with
 // the corners (Gauss-Newton with Levenberg damping, numeric derivatives).
 
 #include <array>
@@ -37,6 +37,7 @@ struct TemplateFit {
   std::array<cv::Point2d, 4> corners{};  // tag order (TL, TR, BR, BL), OpenCV pixels
   double sigma_px = 0.0;                 // the fitted blur: its larger sigma
   double sigma_minor_px = 0.0;           // and its smaller
+  double sigma_cells = 0.0;              // the larger sigma in the marker's cells
   double explained = 0.0;                // 1 - residual / pixel variance
   int iterations = 0;
 };

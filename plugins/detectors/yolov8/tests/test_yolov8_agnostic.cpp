@@ -244,6 +244,16 @@ TEST(Yolov8Agnostic, RefusesAFamilyTheModelDoesNotFind) {
                yolotag::ConfigError);
   EXPECT_THROW(PluginHarness("plugin: yolov8\nmodel: " + kModel + "\ncorners: box", PluginKind::kDetector),
                yolotag::ConfigError);
+  // tag16h5 has no default soft-read limits: one limit alone is refused, naming the other.
+  try {
+    PluginHarness("plugin: yolov8\nmodel: " + kModel + "\nfamily: tag16h5\nsoft_max_distance: 1.0", PluginKind::kDetector);
+    ADD_FAILURE() << "one soft-read limit for tag16h5 was accepted";
+  } catch (const yolotag::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("soft_min_gap"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(PluginHarness("plugin: yolov8\nmodel: " + kModel +
+                                    "\nfamily: tag16h5\nsoft_max_distance: 1.0\nsoft_min_gap: 3.0",
+                                PluginKind::kDetector));
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ class BlurredTemplate {
   cv::Vec2f at(double x, double y) const {
     const double px = (x + kPadCells) * kPixelsPerCell - 0.5 - c_, py = (y + kPadCells) * kPixelsPerCell - 0.5 - c_;
     const double qx = cos_ * px + sin_ * py + c2_, qy = -sin_ * px + cos_ * py + c2_;
+    if (!std::isfinite(qx) || !std::isfinite(qy)) return {0.f, 1.f};  // a degenerate quad's step
     const double cx = std::clamp(qx, 0.0, image_.cols - 1.001), cy = std::clamp(qy, 0.0, image_.rows - 1.001);
     const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
     const float fx = static_cast<float>(cx - x0), fy = static_cast<float>(cy - y0);
@@ -62,9 +63,11 @@ Ellipse ellipse_of(double xx, double yy, double xy) {
   return {std::sqrt(std::max(mean + r, 0.0)), std::sqrt(std::max(mean - r, 0.0)), 0.5 * std::atan2(2 * xy, xx - yy)};
 }
 
-// The covariance kept positive definite (a step of the fit may leave it).
+// The covariance kept positive definite (a step of the fit may leave it) and under 3 cells of
+// sigma (beyond, the code is gone; and the blur's kernel grows with it).
 void keep_positive(double* xx, double* yy, double* xy) {
-  *xx = std::max(*xx, 1e-4), *yy = std::max(*yy, 1e-4);
+  if (!std::isfinite(*xx) || !std::isfinite(*yy) || !std::isfinite(*xy)) *xx = *yy = 1e-4, *xy = 0;
+  *xx = std::clamp(*xx, 1e-4, 9.0), *yy = std::clamp(*yy, 1e-4, 9.0);
   const double lim = 0.99 * std::sqrt(*xx * *yy);
   *xy = std::clamp(*xy, -lim, lim);
 }
@@ -117,12 +120,14 @@ class Problem {
       const cv::Point2d q = apply(H, cx, cy);
       x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
     }
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return false;
+    if (x1 < 0 || y1 < 0 || x0 > grey_.cols - 1 || y0 > grey_.rows - 1) return false;
     // A marker partly outside the frame is fitted on its pixels inside; a large one on every
     // stride-th pixel (about 3 per cell across), which costs the fit nothing of its accuracy.
-    const int stride = std::max(1, static_cast<int>(std::sqrt((x1 - x0) * (y1 - y0)) / tw / 3));
-    const int xa = std::max(0, static_cast<int>(std::floor(x0))), ya = std::max(0, static_cast<int>(std::floor(y0)));
-    const int xb = std::min(grey_.cols - 1, static_cast<int>(std::ceil(x1)));
-    const int yb = std::min(grey_.rows - 1, static_cast<int>(std::ceil(y1)));
+    const int stride = static_cast<int>(std::clamp(std::sqrt((x1 - x0) * (y1 - y0)) / tw / 3, 1.0, 64.0));
+    const int xa = static_cast<int>(std::max(0.0, std::floor(x0))), ya = static_cast<int>(std::max(0.0, std::floor(y0)));
+    const int xb = static_cast<int>(std::min(grey_.cols - 1.0, std::ceil(x1)));
+    const int yb = static_cast<int>(std::min(grey_.rows - 1.0, std::ceil(y1)));
     pixels_.clear();
     values_.clear();
     for (int y = ya; y <= yb; y += stride)

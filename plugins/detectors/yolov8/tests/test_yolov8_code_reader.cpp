@@ -2,52 +2,24 @@
 // (train/gen/code_decode.py) on the fixtures of tests/data/code_decode: clean and blurred
 // crops of the four learned families, a small marker, corners handed a quarter turn off, and
 // a wrong-code crop that must be rejected.
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
+#include "code_fixtures.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 
 namespace ya = yolotag::apriltag;
 
 namespace {
 
-const std::string kDir = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/code_decode/";
+using Fixture = yolov8_test::CodeFixture;
+using yolov8_test::expect_as_fixture_says;
 
-struct Fixture {
-  std::string file, family;
-  int expected_id = -1, expected_rotation = -1;
-  std::array<cv::Point2d, 4> corners{};
-  int ref_ok = 0, ref_id = -1, ref_rotation = -1, ref_hamming = -1;  // the Python reference's result
-};
-
-std::vector<Fixture> load() {
-  std::ifstream in(kDir + "reference.txt");
-  std::vector<Fixture> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    Fixture f;
-    std::string bar;
-    ss >> f.file >> f.family >> f.expected_id >> f.expected_rotation;
-    for (auto& c : f.corners) ss >> c.x >> c.y;
-    ss >> bar >> f.ref_ok >> f.ref_id >> f.ref_rotation >> f.ref_hamming;
-    if (!ss || bar != "|") ADD_FAILURE() << "unreadable fixture line: " << line;
-    out.push_back(f);
-  }
-  return out;
-}
-
-cv::Mat image(const Fixture& f) {
-  cv::Mat g = cv::imread(kDir + f.file, cv::IMREAD_GRAYSCALE);
-  if (g.empty()) ADD_FAILURE() << "cannot read " << kDir + f.file;
-  return g;
-}
+// reference.txt: after `|` ok, id, rotation, Hamming distance of the Python reference.
+std::vector<Fixture> load() { return yolov8_test::load_code_fixtures("reference.txt", 4); }
+cv::Mat image(const Fixture& f) { return yolov8_test::code_fixture_image(f); }
 
 TEST(CodeReader, AgreesWithThePythonReferenceOnEveryFixture) {
   const std::vector<Fixture> fx = load();
@@ -55,19 +27,11 @@ TEST(CodeReader, AgreesWithThePythonReferenceOnEveryFixture) {
   for (const Fixture& f : fx) {
     const ya::CodeReader reader(f.family, 2);
     const ya::CodeReading r = reader.read(image(f), f.corners);
-    EXPECT_EQ(r.ok, f.ref_ok == 1) << f.file;
-    EXPECT_EQ(r.id, f.ref_id) << f.file;
-    EXPECT_EQ(r.rotation, f.ref_rotation) << f.file;
-    EXPECT_EQ(r.hamming, f.ref_hamming) << f.file;
-    // And what the fixture expects (the reference could be wrong too).
-    if (f.expected_id >= 0) {
-      EXPECT_TRUE(r.ok) << f.file;
-      EXPECT_EQ(r.id, f.expected_id) << f.file;
-      EXPECT_EQ(r.rotation, f.expected_rotation) << f.file;
-    } else {
-      EXPECT_FALSE(r.ok) << f.file << " (a wrong code must be rejected)";
-      EXPECT_EQ(r.id, -1) << f.file;
-    }
+    EXPECT_EQ(r.ok, f.reference[0] == 1) << f.file;
+    EXPECT_EQ(r.id, static_cast<int>(f.reference[1])) << f.file;
+    EXPECT_EQ(r.rotation, static_cast<int>(f.reference[2])) << f.file;
+    EXPECT_EQ(r.hamming, static_cast<int>(f.reference[3])) << f.file;
+    expect_as_fixture_says(f, r);
   }
 }
 

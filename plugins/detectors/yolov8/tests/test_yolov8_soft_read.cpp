@@ -3,55 +3,25 @@
 // (soft_reference.txt, written by train/gen/make_soft_decode_fixtures.py): the crops of the bit
 // read's test and blurred crops the bit read rejects through their true corners.
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
+#include "code_fixtures.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 
 namespace ya = yolotag::apriltag;
 
 namespace {
 
-const std::string kDir = std::string(YOLOTAG_SOURCE_DIR) + "/plugins/detectors/yolov8/tests/data/code_decode/";
+using Fixture = yolov8_test::CodeFixture;
+using yolov8_test::expect_as_fixture_says;
 
-struct Fixture {
-  std::string file, family;
-  int expected_id = -1, expected_rotation = -1;
-  std::array<cv::Point2d, 4> corners{};
-  int ref_ok = 0, ref_id = -1, ref_rotation = -1;  // the Python reference's result
-  double ref_distance = 0, ref_gap = 0;
-};
-
-std::vector<Fixture> load() {
-  std::ifstream in(kDir + "soft_reference.txt");
-  if (!in) ADD_FAILURE() << "cannot open " << kDir + "soft_reference.txt";
-  std::vector<Fixture> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    Fixture f;
-    std::string bar;
-    ss >> f.file >> f.family >> f.expected_id >> f.expected_rotation;
-    for (auto& c : f.corners) ss >> c.x >> c.y;
-    ss >> bar >> f.ref_ok >> f.ref_id >> f.ref_rotation >> f.ref_distance >> f.ref_gap;
-    if (!ss || bar != "|") ADD_FAILURE() << "unreadable fixture line: " << line;
-    out.push_back(f);
-  }
-  return out;
-}
-
-cv::Mat image(const Fixture& f) {
-  cv::Mat g = cv::imread(kDir + f.file, cv::IMREAD_GRAYSCALE);
-  if (g.empty()) ADD_FAILURE() << "cannot read " << kDir + f.file;
-  return g;
-}
+// soft_reference.txt: after `|` ok, id, rotation, soft distance, gap of the Python reference.
+std::vector<Fixture> load() { return yolov8_test::load_code_fixtures("soft_reference.txt", 5); }
+cv::Mat image(const Fixture& f) { return yolov8_test::code_fixture_image(f); }
 
 // The limits the reference used: the family's default, 0 / 0 where it has none (tag16h5).
 ya::SoftLimits limits_of(const std::string& family) {
@@ -66,20 +36,12 @@ TEST(SoftRead, AgreesWithThePythonReferenceOnEveryFixture) {
   for (const Fixture& f : fx) {
     const ya::CodeReader reader(f.family, 2);
     const ya::CodeReading r = reader.read_soft(image(f), f.corners, limits_of(f.family));
-    EXPECT_EQ(r.ok, f.ref_ok == 1) << f.file;
-    EXPECT_EQ(r.id, f.ref_id) << f.file;
-    EXPECT_EQ(r.rotation, f.ref_rotation) << f.file;
-    EXPECT_NEAR(r.soft_distance, f.ref_distance, 1e-3) << f.file;
-    EXPECT_NEAR(r.soft_gap, f.ref_gap, 1e-3) << f.file;
-    // And what the fixture expects (the reference could be wrong too).
-    if (f.expected_id >= 0) {
-      EXPECT_TRUE(r.ok) << f.file;
-      EXPECT_EQ(r.id, f.expected_id) << f.file;
-      EXPECT_EQ(r.rotation, f.expected_rotation) << f.file;
-    } else {
-      EXPECT_FALSE(r.ok) << f.file << " (a wrong code must be rejected)";
-      EXPECT_EQ(r.id, -1) << f.file;
-    }
+    EXPECT_EQ(r.ok, f.reference[0] == 1) << f.file;
+    EXPECT_EQ(r.id, static_cast<int>(f.reference[1])) << f.file;
+    EXPECT_EQ(r.rotation, static_cast<int>(f.reference[2])) << f.file;
+    EXPECT_NEAR(r.soft_distance, f.reference[3], 1e-3) << f.file;
+    EXPECT_NEAR(r.soft_gap, f.reference[4], 1e-3) << f.file;
+    expect_as_fixture_says(f, r);
   }
 }
 

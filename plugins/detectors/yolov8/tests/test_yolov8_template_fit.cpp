@@ -131,6 +131,13 @@ TEST(TemplateFit, RefusesWhatIsNotThatMarker) {
   const yv::TemplateFit cut = yv::fit_tag_template(s.grey, out, ya::family_tag_image("tag36h11", 211));
   EXPECT_FALSE(cut.ok);
   EXPECT_EQ(worst_error(cut.corners, out), 0.0) << "refused: the corners come back as given";
+  // Degenerate quads (a point, a line, a huge one): refused, never a crash.
+  const ya::TagImage tag = ya::family_tag_image("tag36h11", 211);
+  const cv::Point2d p0(80, 60);
+  EXPECT_FALSE(yv::fit_tag_template(s.grey, {p0, p0, p0, p0}, tag).ok);
+  EXPECT_FALSE(yv::fit_tag_template(s.grey, {p0, p0 + cv::Point2d(10, 0), p0 + cv::Point2d(20, 0), p0 + cv::Point2d(30, 0)}, tag).ok);
+  EXPECT_FALSE(yv::fit_tag_template(s.grey, {cv::Point2d(-1e7, -1e7), cv::Point2d(1e7, -1e7), cv::Point2d(1e7, 1e7),
+                                             cv::Point2d(-1e7, 1e7)}, tag).ok);
   // Another marker's code over this one: the template explains far less of it.
   const yv::TemplateFit other = yv::fit_tag_template(s.grey, s.corners, ya::family_tag_image("tag36h11", 5));
   const yv::TemplateFit right = yv::fit_tag_template(s.grey, s.corners, ya::family_tag_image("tag36h11", 211));

@@ -190,22 +190,31 @@ CodeReading CodeReader::read_soft(const cv::Mat& grey, const std::array<cv::Poin
   }
   CodeReading out;
   out.contrast = contrast / static_cast<double>(n);
-  // Per rotation, what a white and a black code bit at position i would cost.
+  // A code's soft distance is the sum of |z| over the bits where it and the levels' signs
+  // disagree (z = 0 costs nothing either way), so at least the sum of the h smallest |z|, h its
+  // Hamming distance to those signs: a (code, rotation) whose bound is no nearer than the second
+  // nearest so far cannot be one of the two nearest, and its distance is not summed. Exact.
+  std::vector<double> magnitude(n), smallest(n);
+  std::vector<int> sign_bits(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    magnitude[i] = std::abs(level[i]);
+    sign_bits[i] = level[i] > 0 ? 1 : 0;
+  }
+  smallest = magnitude;
+  std::sort(smallest.begin(), smallest.end());
+  std::vector<double> bound(n + 1, 0.0);  // bound[h]: the sum of the h smallest |z|
+  for (std::size_t h = 0; h < n; ++h) bound[h + 1] = bound[h] + smallest[h];
   double best = std::numeric_limits<double>::infinity(), second = best;
   int best_c = -1, best_k = -1;
-  std::vector<double> cost_white(n), cost_black(n);
   for (int k = 0; k < 4; ++k) {
     const std::vector<int>& perm = perms_[static_cast<std::size_t>(k)];
-    for (std::size_t i = 0; i < n; ++i) {
-      const double z = level[static_cast<std::size_t>(perm[i])];
-      cost_white[i] = std::max(0.0, -z);
-      cost_black[i] = std::max(0.0, z);
-    }
+    const std::uint64_t word = word_at(sign_bits, k);
     for (std::size_t c = 0; c < codes_.size(); ++c) {
-      const std::uint64_t code = codes_[c];
+      const std::uint64_t mismatch = codes_[c] ^ word;
+      if (bound[std::bitset<64>(mismatch).count()] >= second) continue;
       double d = 0.0;
-      for (std::size_t i = 0; i < n; ++i)
-        d += ((code >> (n - 1 - i)) & 1u) ? cost_white[i] : cost_black[i];
+      for (std::size_t i = 0; i < n; ++i)  // code bit i (most significant first) sits at bit n - 1 - i
+        if ((mismatch >> (n - 1 - i)) & 1u) d += magnitude[static_cast<std::size_t>(perm[i])];
       if (d < best) {
         second = best;
         best = d, best_c = static_cast<int>(c), best_k = k;

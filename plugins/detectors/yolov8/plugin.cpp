@@ -239,7 +239,6 @@ class Yolov8Detector final : public Detector {
     keep_unknown_ = p.get_bool("keep_unknown_ids");
     decode_min_side_ = p.get_double("decode_min_side");
     const std::string family = p.has("family") ? p.get_string("family") : spec_.family;
-    family_ = family;
     target_class_ = -1;
     if (spec_.class_agnostic) {
       const auto f = std::find(spec_.families.begin(), spec_.families.end(), family);
@@ -515,8 +514,8 @@ class Yolov8Detector final : public Detector {
             // to its whole blurred image instead (0.2-0.3 px there); dropped where that fit does
             // not hold. Where the fit finds the blur small against a cell (a large marker read
             // softly for noise or glare), the edges' steps are the edges: they stay.
-            const yv::TemplateFit fit =
-                yv::fit_tag_template(grey, d.corners, yolotag::apriltag::family_tag_image(family_, d.id));
+            const yv::TemplateFit fit = yv::fit_tag_template(
+                grey, d.corners, yolotag::apriltag::family_tag_image(code_reader_->family(), d.id));
             if (!fit.ok) continue;
             if (fit.sigma_cells >= kFitMinBlurCells) d.corners = fit.corners;
           }
@@ -602,7 +601,6 @@ class Yolov8Detector final : public Detector {
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
   yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
   std::optional<yolotag::apriltag::SoftLimits> soft_limits_;  // none: no soft-decision read
-  std::string family_;  // the configured family
   std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
   int map_max_hamming_ = -1;  // < 0: no reading against the map
   // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and

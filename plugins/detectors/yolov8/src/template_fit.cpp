@@ -72,15 +72,6 @@ void keep_positive(double* xx, double* yy, double* xy) {
   *xy = std::clamp(*xy, -lim, lim);
 }
 
-// Cell coordinates of the tag image -> frame pixels, through the corners of the square.
-cv::Matx33d homography(const std::array<cv::Point2d, 4>& corners, const yolotag::apriltag::TagImage& tag) {
-  const float bs = static_cast<float>(tag.border_start), wb = static_cast<float>(tag.width_at_border);
-  const cv::Point2f src[4] = {{bs, bs}, {bs + wb, bs}, {bs + wb, bs + wb}, {bs, bs + wb}};
-  cv::Point2f dst[4];
-  for (int i = 0; i < 4; ++i) dst[i] = cv::Point2f(static_cast<float>(corners[i].x), static_cast<float>(corners[i].y));
-  return cv::Matx33d(cv::getPerspectiveTransform(src, dst));
-}
-
 cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
   const double w = H(2, 0) * x + H(2, 1) * y + H(2, 2);
   return {(H(0, 0) * x + H(0, 1) * y + H(0, 2)) / w, (H(1, 0) * x + H(1, 1) * y + H(1, 2)) / w};
@@ -112,7 +103,7 @@ class Problem {
   // The frame pixels fitted with corners p: those whose place on the tag lies inside the tag
   // image less edge_ cells. False when they are too few or all alike.
   bool select_pixels(const Params& p) {
-    const cv::Matx33d H = homography(p.corners(), tag_);
+    const cv::Matx33d H = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners());
     const cv::Matx33d Hinv = H.inv();
     const double tw = tag_.total_width;
     double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
@@ -158,7 +149,7 @@ class Problem {
       cached_blur_ = blur;
     }
     const BlurredTemplate& t = *cached_;
-    const cv::Matx33d Hinv = homography(p.corners(), tag_).inv();
+    const cv::Matx33d Hinv = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners()).inv();
     const double tw = tag_.total_width;
     std::vector<cv::Vec<double, kLighting>> basis(pixels_.size());
     cv::Matx<double, kLighting, kLighting> AtA = cv::Matx<double, kLighting, kLighting>::zeros();

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "yolotag/apriltag/families.hpp"
+#include "yolotag/apriltag/tag_image.hpp"
 
 namespace yolotag::apriltag {
 namespace {
@@ -132,13 +133,7 @@ CodeReader::CodeReader(const std::string& family, int max_hamming) : family_(fam
 
 CodeReader::Samples CodeReader::sample(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const {
   CV_Assert(grey.type() == CV_8UC1 && grey.cols >= 2 && grey.rows >= 2);
-  const double bs = border_start_, wb = width_at_border_;
-  // In single precision, as the reference (cv2.getPerspectiveTransform on float32 points).
-  const cv::Point2f src[4] = {{float(bs), float(bs)}, {float(bs + wb), float(bs)}, {float(bs + wb), float(bs + wb)},
-                              {float(bs), float(bs + wb)}};
-  cv::Point2f dst[4];
-  for (int i = 0; i < 4; ++i) dst[i] = cv::Point2f(static_cast<float>(corners[i].x), static_cast<float>(corners[i].y));
-  const cv::Matx33d H(cv::getPerspectiveTransform(src, dst));
+  const cv::Matx33d H = cells_to_image(border_start_, width_at_border_, corners);
 
   Samples s;
   s.value = sample_cells(grey, H, bit_cells_);

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 #include "yolotag/apriltag/families.hpp"
 
 namespace yolotag::apriltag {
@@ -24,6 +26,14 @@ TagImage family_tag_image(const std::string& family, int id) {
   out.reversed_border = fam->reversed_border;
   out.border_start = (fam->total_width - fam->width_at_border) / 2;
   return out;
+}
+
+cv::Matx33d cells_to_image(int border_start, int width_at_border, const std::array<cv::Point2d, 4>& corners) {
+  const float b = static_cast<float>(border_start), w = static_cast<float>(width_at_border);
+  const cv::Point2f src[4] = {{b, b}, {b + w, b}, {b + w, b + w}, {b, b + w}};
+  cv::Point2f dst[4];
+  for (int i = 0; i < 4; ++i) dst[i] = cv::Point2f(static_cast<float>(corners[i].x), static_cast<float>(corners[i].y));
+  return cv::Matx33d(cv::getPerspectiveTransform(src, dst));
 }
 
 int family_size(const std::string& family) { return static_cast<int>(create_family(family)->ncodes); }

@@ -132,6 +132,11 @@ def decode(grey, corners, family, max_hamming=2):
                 contrast=contrast, bits="".join(map(str, bits)))
 
 
+# The soft read's limits (max_distance, min_gap) per family, as CodeReader::default_soft_limits:
+# chosen by calibrate_soft_decode.py on the validation chunk; none for tag16h5.
+DEFAULT_SOFT_LIMITS = {"tag36h11": (2.5, 2.0), "tag25h9": (1.0, 2.0), "tagStandard41h12": (2.5, 1.5)}
+
+
 def soft_decode(grey, corners, family, max_distance, min_gap):
     """Soft-decision reading: each bit's sample as a level z in [-1, 1] (-1 black, +1 white:
     (sample - threshold) / half of white - black there, clipped), and a code's distance the sum,

@@ -24,8 +24,8 @@ import code_decode as D  # noqa: E402
 import make_decode_fixtures as F  # noqa: E402
 
 OUT = F.OUT
-# CodeReader::default_soft_limits (chosen by calibrate_soft_decode.py)
-LIMITS = {"tag36h11": (2.5, 2.0), "tag25h9": (1.0, 2.0), "tagStandard41h12": (2.5, 1.5), "tag16h5": (0.0, 0.0)}
+# The family's default limits; tag16h5, which has none, at 0 / 0.
+LIMITS = {**D.DEFAULT_SOFT_LIMITS, "tag16h5": (0.0, 0.0)}
 
 
 def main():

@@ -24,7 +24,6 @@ import code_decode as D  # noqa: E402
 import eval_generalisation as E  # noqa: E402
 
 SIDES = [0, 20, 40, 80, 1e9]
-SOFT_LIMITS = {"tag36h11": (2.5, 2.0), "tag25h9": (1.0, 2.0), "tagStandard41h12": (2.5, 1.5)}  # none for tag16h5
 
 
 def main():
@@ -45,8 +44,8 @@ def main():
             d = D.decode(grey, r["corners"], r["family"])
             code = d["ok"] and d["id"] == int(r["id"])
             soft = code
-            if not soft and r["family"] in SOFT_LIMITS:
-                s = D.soft_decode(grey, r["corners"], r["family"], *SOFT_LIMITS[r["family"]])
+            if not soft and r["family"] in D.DEFAULT_SOFT_LIMITS:
+                s = D.soft_decode(grey, r["corners"], r["family"], *D.DEFAULT_SOFT_LIMITS[r["family"]])
                 soft = s["ok"] and s["id"] == int(r["id"])
             n_lib += lib
             n_code += code

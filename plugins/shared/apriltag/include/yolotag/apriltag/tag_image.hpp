@@ -3,6 +3,7 @@
 // bits): what every renderer of markers draws (the test renderer, the sim), so a rendered
 // marker decodes with the corner order corner_convention.hpp documents.
 
+#include <array>
 #include <string>
 
 #include <opencv2/core/mat.hpp>
@@ -19,6 +20,12 @@ struct TagImage {
 
 // Throws std::invalid_argument naming the family (see create_family) or the id range.
 TagImage family_tag_image(const std::string& family, int id);
+
+// Cell coordinates of the family's image (cell edges at integers, row 0 at the top) -> image
+// pixels: the homography that puts the square's cells [border_start, border_start +
+// width_at_border] onto `corners` (TL, TR, BR, BL, OpenCV pixels). In single precision, as the
+// reference (train/gen/code_decode.py: cv2.getPerspectiveTransform on float32 points).
+cv::Matx33d cells_to_image(int border_start, int width_at_border, const std::array<cv::Point2d, 4>& corners);
 
 // Number of codes in the family (valid ids are 0 .. count-1).
 int family_size(const std::string& family);

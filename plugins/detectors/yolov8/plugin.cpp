@@ -124,13 +124,20 @@ class Yolov8Detector final : public Detector {
         "tag36h11 2, tag25h9 2, tagStandard41h12 1.5)");
     s.add_bool("read_map_codes", false).describe(
         "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
-        "the family's codes is read again against the map's ids only, with up to map_code_max_hamming bit "
-        "errors (ids outside the map still come from the whole family). Off by default: on blurred flights "
-        "it finds more markers, but through the network's corners, and the poses got worse (docs/model.md)");
+        "the family's codes is read again against the map's ids only, bit by bit with up to "
+        "map_code_max_hamming errors, then by soft decision (map_soft_max_distance, map_soft_min_gap), also "
+        "through the network's corners; the marker's corners are then fitted to its blurred image and it is "
+        "dropped where that fit does not hold. Ids outside the map still come from the whole family");
     s.add("map_code_max_hamming", ParamType::kInt).optional().range(0, 16).describe(
         "bit errors accepted when reading against the map's ids (default: CodeReader::"
         "default_max_hamming_among: never two of the map's codes within reach, random bits matching one at "
         "most 5 % of the time; 8 ids of tag36h11: 5 or more)");
+    s.add_double("map_soft_max_distance", 6.0).range(0, 64).describe(
+        "read_map_codes: where neither bit-by-bit read holds, the soft-decision read against the map's ids "
+        "accepts the nearest within this soft distance (default chosen on validation, docs/model.md; tag36h11 "
+        "with the lab's eight ids)");
+    s.add_double("map_soft_min_gap", 2.0).range(0, 64).describe(
+        "read_map_codes: every other of the map's codes (and rotation) at least this much further");
     s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
     s.add_bool("track", false).describe(
         "map-guided tracking: the network on the whole frame only every full_every frames, where no prediction "
@@ -288,6 +295,7 @@ class Yolov8Detector final : public Detector {
       for (const yolotag::Landmark& lm : ctx.map->landmarks()) map_ids_.push_back(lm.id);
       map_max_hamming_ = p.has("map_code_max_hamming") ? static_cast<int>(p.get_int("map_code_max_hamming"))
                                                        : code_reader_->default_max_hamming_among(map_ids_);
+      map_soft_ = {p.get_double("map_soft_max_distance"), p.get_double("map_soft_min_gap")};
     }
     track_reader_.reset();
     tracker_.reset();
@@ -500,14 +508,23 @@ class Yolov8Detector final : public Detector {
             const yolotag::apriltag::CodeReading rw = code_reader_->read_soft(grey, *wide, *soft_limits_);
             if (rw.ok) r = rw, d.corners = *wide, measured = true;
           }
-          const bool soft_read = r.ok && !bit_read;
-          // Few candidate codes tolerate more bit errors (blur, noise) at the same risk.
-          if (!r.ok && map_max_hamming_ > 0 && (!at_border || measured))
-            r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
+          // Few candidate codes tolerate more errors (blur, noise) at the same risk: the map's
+          // codes, bit by bit, then softly; also through the network's corners where blur left
+          // no edge to refine, since the template fit below then measures them (or drops the
+          // marker). Never through unmeasured corners at the border.
+          if (!r.ok && !map_ids_.empty() && (!at_border || measured)) {
+            if (map_max_hamming_ > 0) r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
+            if (!r.ok) r = code_reader_->read_soft_among(grey, d.corners, map_ids_, map_soft_);
+          }
+          if (!r.ok && !map_ids_.empty() && wide) {
+            const yolotag::apriltag::CodeReading rw = code_reader_->read_soft_among(grey, *wide, map_ids_, map_soft_);
+            if (rw.ok) r = rw, d.corners = *wide, measured = true;
+          }
           if (!r.ok) continue;  // at the border: never read through unmeasured corners
+          const bool read_blurred = !bit_read;  // softly, or against the map's codes
           d.id = r.id;
           d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
-          if (soft_read) {
+          if (read_blurred) {
             // A marker that reads only softly is mostly blurred across its cells: its edges'
             // steps are pulled by the cells beside them (on the hard flights its corners were
             // 1.0-1.3 px off, the quad 2 % too large). Its code now known, its corners are fitted
@@ -601,6 +618,7 @@ class Yolov8Detector final : public Detector {
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
   yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
   std::optional<yolotag::apriltag::SoftLimits> soft_limits_;  // none: no soft-decision read
+  yolotag::apriltag::SoftLimits map_soft_;  // read_map_codes: the soft read against the map's ids
   std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
   int map_max_hamming_ = -1;  // < 0: no reading against the map
   // Tracking (track: true): the code reader of the predicted regions, the regions' decoding and

@@ -225,6 +225,45 @@ TEST(Yolov8Agnostic, ReadsDefocusedMarkersTheBitReadRejects) {
   EXPECT_GT(n_soft, n_bit);
 }
 
+TEST(Yolov8Agnostic, ReadsMoreBlurredMarkersAgainstTheMapsIdsAndNoOtherIdAsOneOfThem) {
+  // Defocus past what the whole code book reads: with read_map_codes the map's ids are read
+  // again (bit by bit with more errors, then softly, then the corners fitted), so more markers
+  // of the map come out, each with its right id and corners within 2 px. The map holds only half
+  // the frame's ids (300-303): the other half (304-307) must come out with their own ids from the
+  // whole code book or not at all, never as one of the map's. Measured: the map's ids 4, 4, 2, 3
+  // of 4 with read_map_codes against 2, 2, 0, 0 without; the others 2, 2, 0, 0 both ways.
+  int n_map = 0, n_without = 0, wrong = 0;
+  for (const auto& [size, sigma] :
+       std::vector<std::pair<double, double>>{{0.08, 2.0}, {0.10, 2.5}, {0.10, 3.0}, {0.12, 3.5}}) {
+    const LandmarkMap frame_markers = grid(300, 4, 2, size, 0.3, 15, 45.0);
+    yolotag::testkit::HarnessOptions o;
+    o.map = std::make_shared<const LandmarkMap>(
+        std::vector<Landmark>(frame_markers.landmarks().begin(), frame_markers.landmarks().begin() + 4), "tag36h11");
+    PluginHarness with_map("plugin: yolov8\nmodel: " + kModel + "\nread_map_codes: true" + kOperatingPoint,
+                           PluginKind::kDetector, o);
+    PluginHarness without("plugin: yolov8\nmodel: " + kModel + kOperatingPoint, PluginKind::kDetector, o);
+    const Result rm = run(with_map, frame_markers, view(1.4, 0, 0), "tag36h11", sigma);
+    const Result rw = run(without, frame_markers, view(1.4, 0, 0), "tag36h11", sigma);
+    std::set<int> others_with, others_without;
+    for (int id : rm.right_ids) {
+      if (id < 304) ++n_map;
+      else others_with.insert(id);
+    }
+    for (int id : rw.right_ids) {
+      if (id < 304) ++n_without;
+      else others_without.insert(id);
+    }
+    std::printf("markers %.2f m, defocus sigma %.1f px: the map's ids read with read_map_codes %d, without %d "
+                "(running totals, 4 per frame); other ids %zu / %zu; worst corner %.2f px\n",
+                size, sigma, n_map, n_without, others_with.size(), others_without.size(), rm.worst_corner_px);
+    for (int id : rw.right_ids) EXPECT_TRUE(rm.right_ids.count(id)) << "id " << id << " read only without the map";
+    EXPECT_EQ(others_with, others_without) << "ids outside the map read differently with read_map_codes";
+    wrong += rm.wrong + rw.wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(n_map, n_without);
+}
+
 TEST(Yolov8Agnostic, TheConfiguredFamilyDecidesWhatIsKept) {
   // tag25h9 markers: found as tag25h9, and nothing of them reported when tag36h11 is asked for.
   PluginHarness h25("plugin: yolov8\nmodel: " + kModel + "\nfamily: tag25h9" + kOperatingPoint, PluginKind::kDetector);

@@ -107,3 +107,65 @@ TEST(SoftRead, TheLimitsAreTheFamilysAndRefuseNonsense) {
 }
 
 }  // namespace
+
+namespace {
+
+// The map's limits (the yolov8 detector's map_soft_max_distance / map_soft_min_gap defaults).
+const ya::SoftLimits kMapLimits{6.0, 2.0};
+
+std::vector<int> eight_ids_from(int first) {
+  std::vector<int> ids;
+  for (int i = 0; i < 8; ++i) ids.push_back(first + i);
+  return ids;
+}
+
+TEST(SoftReadAmong, WithTheTrueIdAmongTheCandidatesReadsAsTheWholeCodeBookDoes) {
+  int n = 0;
+  for (const Fixture& f : load()) {
+    if (f.expected_id < 0 || f.family == "tag16h5") continue;
+    const ya::CodeReader reader(f.family, 2);
+    const cv::Mat g = image(f);
+    const ya::CodeReading whole = reader.read_soft(g, f.corners, limits_of(f.family));
+    if (!whole.ok) continue;
+    ++n;
+    std::vector<int> ids = eight_ids_from(std::max(0, f.expected_id - 3));
+    const ya::CodeReading among = reader.read_soft_among(g, f.corners, ids, kMapLimits);
+    EXPECT_TRUE(among.ok) << f.file;
+    EXPECT_EQ(among.id, whole.id) << f.file;
+    EXPECT_EQ(among.rotation, whole.rotation) << f.file;
+    EXPECT_NEAR(among.soft_distance, whole.soft_distance, 1e-9) << f.file;
+    // Fewer codes compete: the next nearest is no nearer than in the whole book.
+    EXPECT_GE(among.soft_gap, whole.soft_gap - 1e-9) << f.file;
+  }
+  EXPECT_GE(n, 8);
+}
+
+TEST(SoftReadAmong, AMarkerWhoseIdIsNotAmongThemIsNotReadAsOneOfThem) {
+  int n = 0;
+  for (const Fixture& f : load()) {
+    if (f.expected_id < 0 || f.file.rfind("clean_", 0) != 0 || f.family == "tag16h5") continue;
+    ++n;
+    const ya::CodeReader reader(f.family, 2);
+    // Eight ids next to the marker's but not it.
+    const std::vector<int> ids = eight_ids_from(f.expected_id + 1);
+    const ya::CodeReading r = reader.read_soft_among(image(f), f.corners, ids, kMapLimits);
+    EXPECT_FALSE(r.ok) << f.file << " read as " << r.id;
+    // Clean bits lie far from every other code (tag36h11's codes differ in 11 bits or more).
+    EXPECT_GT(r.soft_distance, kMapLimits.max_distance) << f.file;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST(SoftReadAmong, IdsOutsideTheFamilyAreIgnored) {
+  const Fixture f = load().front();
+  const ya::CodeReader reader(f.family, 2);
+  const ya::CodeReading none = reader.read_soft_among(image(f), f.corners, {-1, 1000000}, kMapLimits);
+  EXPECT_FALSE(none.ok);
+  const ya::CodeReading with = reader.read_soft_among(image(f), f.corners, {-1, f.expected_id, 1000000}, kMapLimits);
+  EXPECT_TRUE(with.ok);
+  EXPECT_EQ(with.id, f.expected_id);
+  EXPECT_THROW(reader.read_soft_among(image(f), f.corners, {f.expected_id}, ya::SoftLimits{-1.0, 2.0}),
+               std::invalid_argument);
+}
+
+}  // namespace

@@ -4,7 +4,7 @@
 // corner error, milliseconds, and recall by marker size, motion blur, defocus, tilt.
 //
 //   yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT] [--per-marker CSV]
-//       --detector NAME='{plugin: apriltag, family: FAMILY, decimate: 1}' [--detector ...]
+//       [--map MAP.yaml] --detector NAME='{plugin: apriltag, family: FAMILY, decimate: 1}' [--detector ...]
 //
 // Each detector is configured once per family, the word FAMILY in its YAML replaced by the
 // family's name (a pipeline's map has one family; so has each detector). For family F, the
@@ -18,6 +18,8 @@
 // with any id, corner error): which markers a detector misses, to look at them. Each row is
 // scored in its own frame with only that marker counted, so a detection two targets compete
 // for may count for both (the pooled figures above match each detection once).
+// --map gives the detectors a pipeline's landmark map (for the yolov8 detector's read_map_codes):
+// markers of other ids in the set then test whether a map-only read mistakes them for the map's.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -33,6 +35,7 @@
 
 #include "tool_main.hpp"
 #include "yolotag/detector.hpp"
+#include "yolotag/landmark_map.hpp"
 #include "yolotag/errors.hpp"
 #include "yolotag/make_stage.hpp"
 #include "yolotag/pipeline_config.hpp"
@@ -47,7 +50,7 @@ using namespace yolotag;
 namespace {
 
 struct Options {
-  fs::path set_dir, json, per_marker;
+  fs::path set_dir, json, per_marker, map;
   std::vector<std::string> families = {"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"};
   std::vector<tools::DetectorArg> detectors;
   std::string label;
@@ -56,6 +59,7 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   tools::usage_exit("yolov8-bench-images", why,
                     "usage: yolov8-bench-images SET_DIR [--families a,b,...] [--json FILE] [--label TEXT] [--per-marker CSV]\n"
+                    "       [--map MAP.yaml]\n"
                     "       --detector NAME='{plugin: ..., family: FAMILY, ...}' [--detector ...]\n");
 }
 
@@ -76,6 +80,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--json") o.json = val();
     else if (a == "--label") o.label = val();
     else if (a == "--per-marker") o.per_marker = val();
+    else if (a == "--map") o.map = val();
     else if (a == "--detector") o.detectors.push_back(tools::detector_arg(val(), usage));
     else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
     else if (o.set_dir.empty()) o.set_dir = a;
@@ -236,6 +241,7 @@ int run(const Options& o) {
   registry.scan(PluginRegistry::search_path({}));
   const std::vector<Image> images = load_set(o.set_dir);
   StageEnvironment env;
+  if (!o.map.empty()) env.map = std::make_shared<const LandmarkMap>(LandmarkMap::load_yaml(o.map));
   const std::vector<Bin> bin_rules = bins();
   std::vector<Tally> tally(o.detectors.size());
   std::ofstream json;

@@ -172,6 +172,16 @@ std::vector<int> CodeReader::sample_bits(const cv::Mat& grey, const std::array<c
 
 CodeReading CodeReader::read_soft(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
                                   const SoftLimits& limits) const {
+  return soft_match(grey, corners, all_codes_, limits);
+}
+
+CodeReading CodeReader::read_soft_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                        const std::vector<int>& ids, const SoftLimits& limits) const {
+  return soft_match(grey, corners, in_family(ids), limits);
+}
+
+CodeReading CodeReader::soft_match(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                   const std::vector<int>& candidates, const SoftLimits& limits) const {
   if (!(limits.max_distance >= 0) || !(limits.min_gap >= 0))
     throw std::invalid_argument("soft read limits must be >= 0 (max_distance " + std::to_string(limits.max_distance) +
                                 ", min_gap " + std::to_string(limits.min_gap) + ")");
@@ -204,7 +214,8 @@ CodeReading CodeReader::read_soft(const cv::Mat& grey, const std::array<cv::Poin
   for (int k = 0; k < 4; ++k) {
     const std::vector<int>& perm = perms_[static_cast<std::size_t>(k)];
     const std::uint64_t word = word_at(sign_bits, k);
-    for (std::size_t c = 0; c < codes_.size(); ++c) {
+    for (const int ci : candidates) {
+      const std::size_t c = static_cast<std::size_t>(ci);
       const std::uint64_t mismatch = codes_[c] ^ word;
       if (bound[std::bitset<64>(mismatch).count()] >= second) continue;
       double d = 0.0;

@@ -79,6 +79,11 @@ class CodeReader {
   // None for tag16h5: its 30 short codes are too close for any limit to read more than the
   // Hamming read without accepting random quads. Throws like the constructor.
   static std::optional<SoftLimits> default_soft_limits(const std::string& family);
+  // The soft-decision read against the codes of `ids` only (e.g. the map's; ids outside the
+  // family are ignored): the next nearest pair is among those codes and their rotations, so
+  // with few candidates a wider max_distance keeps the same gap (default_soft_limits_among).
+  CodeReading read_soft_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                              const std::vector<int>& ids, const SoftLimits& limits) const;
 
   // The corners in the tag's own order for a reading: given[(i + rotation) % 4].
   static std::array<cv::Point2d, 4> tag_corners(const std::array<cv::Point2d, 4>& given, int rotation);
@@ -121,6 +126,8 @@ class CodeReader {
   std::vector<int> sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, CodeReading* out) const;
   // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and
   // ok, id and rotation when within max_hamming and the contrast is positive.
+  CodeReading soft_match(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                         const std::vector<int>& candidates, const SoftLimits& limits) const;
   void match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming, CodeReading* out) const;
   // The sampled bits read in rotation k as a code word, most significant bit first.
   std::uint64_t word_at(const std::vector<int>& bits, int k) const;

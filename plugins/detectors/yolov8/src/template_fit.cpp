@@ -140,40 +140,106 @@ class Problem {
   // Residuals (frame - model) at the selected pixels, the model's lighting solved by least
   // squares: offset and gain each a plane over the tag (a lighting gradient, glare across a
   // large marker), plus the level of what lies beyond the tag image; their sum of squares.
-  double residuals(const Params& p, std::vector<double>* r) const {
-    // The corners' derivatives share one blur: it depends on the blur's parameters only.
+  using Lighting = cv::Vec<double, kLighting>;
+  using LightingNormal = cv::Matx<double, kLighting, kLighting>;
+  // The lighting's least-squares problem at some corners and blur: its basis at every pixel,
+  // normal matrix and solution.
+  struct LightingFit {
+    std::vector<Lighting> basis;
+    LightingNormal normal;
+    Lighting coef;
+  };
+
+  // Residuals with the lighting solved for these corners and blur (to *fit when given).
+  double residuals(const Params& p, std::vector<double>* r, LightingFit* fit = nullptr) const {
+    const BlurredTemplate& t = blurred(p);
+    const cv::Matx33d Hinv = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners()).inv();
+    const double tw = tag_.total_width;
+    std::vector<Lighting> basis(pixels_.size());
+    LightingNormal AtA = LightingNormal::zeros();
+    Lighting Atb = Lighting::all(0.0);
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
+      const cv::Vec2f m = t.at(u.x, u.y);
+      const double x = u.x / tw - 0.5, y = u.y / tw - 0.5;
+      basis[i] = Lighting(1.0, x, y, m[0], m[0] * x, m[0] * y, m[1]);
+      // The upper triangle only; mirrored below.
+      for (int a = 0; a < kLighting; ++a)
+        for (int b = a; b < kLighting; ++b) AtA(a, b) += basis[i][a] * basis[i][b];
+      Atb += basis[i] * values_[i];
+    }
+    for (int a = 0; a < kLighting; ++a)
+      for (int b = 0; b < a; ++b) AtA(a, b) = AtA(b, a);
+    Lighting solved;
+    cv::solve(AtA, Atb, solved, cv::DECOMP_SVD);
+    r->resize(pixels_.size());
+    double cost = 0;
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      (*r)[i] = values_[i] - basis[i].dot(solved);
+      cost += (*r)[i] * (*r)[i];
+    }
+    if (fit) fit->basis = std::move(basis), fit->normal = AtA, fit->coef = solved;
+    return cost;
+  }
+
+  // Residuals with the lighting held at `coef`: the Jacobian's columns by these need no
+  // least-squares solve each; the fit then projects the lighting's own change out of them
+  // (variable projection's Kaufman step).
+  void residuals_at(const Params& p, const Lighting& coef, std::vector<double>* r) const {
+    const BlurredTemplate& t = blurred(p);
+    const cv::Matx33d Hinv = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners()).inv();
+    const double tw = tag_.total_width;
+    r->resize(pixels_.size());
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
+      const cv::Vec2f m = t.at(u.x, u.y);
+      const double x = u.x / tw - 0.5, y = u.y / tw - 0.5;
+      const double model = coef[0] + coef[1] * x + coef[2] * y + m[0] * (coef[3] + coef[4] * x + coef[5] * y) + m[1] * coef[6];
+      (*r)[i] = values_[i] - model;
+    }
+  }
+
+  // The Jacobian's columns 8-10 (the blur's covariance xx, yy, xy in cells^2) with the lighting
+  // held at `coef`, in closed form: a Gaussian blur obeys the heat equation, so its change with
+  // the covariance is half the blurred image's second derivative (d/dxx = 1/2 d2/dx2, d/dyy =
+  // 1/2 d2/dy2, d/dxy = d2/dxdy: xy stands for both off-diagonal entries). Second differences
+  // of the blurred template, one of its pixels apart, in place of three re-blurred templates.
+  void blur_columns(const Params& p, const Lighting& coef, cv::Mat* J) const {
+    const BlurredTemplate& t = blurred(p);
+    const cv::Matx33d Hinv = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners()).inv();
+    const double tw = tag_.total_width, h = 1.0 / kPixelsPerCell;
+    for (std::size_t i = 0; i < pixels_.size(); ++i) {
+      const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
+      const double x = u.x / tw - 0.5, y = u.y / tw - 0.5;
+      const cv::Vec2f c = t.at(u.x, u.y);
+      const cv::Vec2f dxx = (t.at(u.x + h, u.y) + t.at(u.x - h, u.y) - 2.0f * c) / static_cast<float>(h * h);
+      const cv::Vec2f dyy = (t.at(u.x, u.y + h) + t.at(u.x, u.y - h) - 2.0f * c) / static_cast<float>(h * h);
+      const cv::Vec2f dxy = (t.at(u.x + h, u.y + h) - t.at(u.x + h, u.y - h) - t.at(u.x - h, u.y + h) +
+                             t.at(u.x - h, u.y - h)) / static_cast<float>(4 * h * h);
+      const double gain = coef[3] + coef[4] * x + coef[5] * y, beyond = coef[6];
+      // Residual = frame - model: its derivative is minus the model's.
+      const int row = static_cast<int>(i);
+      J->at<double>(row, 8) = -0.5 * (dxx[0] * gain + dxx[1] * beyond);
+      J->at<double>(row, 9) = -0.5 * (dyy[0] * gain + dyy[1] * beyond);
+      J->at<double>(row, 10) = -(dxy[0] * gain + dxy[1] * beyond);
+    }
+  }
+
+  double variance() const { return variance_; }
+
+ private:
+  // The corners' derivatives share one blur: it depends on the blur's parameters only.
+  const BlurredTemplate& blurred(const Params& p) const {
     const std::array<double, 3> blur = {p.v[8], p.v[9], p.v[10]};
     if (!cached_ || cached_blur_ != blur) {
       const Ellipse e = ellipse_of(blur[0], blur[1], blur[2]);
       cached_.emplace(sharp_, e.along, e.across, e.theta);
       cached_blur_ = blur;
     }
-    const BlurredTemplate& t = *cached_;
-    const cv::Matx33d Hinv = yolotag::apriltag::cells_to_image(tag_.border_start, tag_.width_at_border, p.corners()).inv();
-    const double tw = tag_.total_width;
-    std::vector<cv::Vec<double, kLighting>> basis(pixels_.size());
-    cv::Matx<double, kLighting, kLighting> AtA = cv::Matx<double, kLighting, kLighting>::zeros();
-    cv::Vec<double, kLighting> Atb = cv::Vec<double, kLighting>::all(0.0);
-    for (std::size_t i = 0; i < pixels_.size(); ++i) {
-      const cv::Point2d u = apply(Hinv, pixels_[i].x, pixels_[i].y);
-      const cv::Vec2f m = t.at(u.x, u.y);
-      const double x = u.x / tw - 0.5, y = u.y / tw - 0.5;
-      basis[i] = cv::Vec<double, kLighting>(1.0, x, y, m[0], m[0] * x, m[0] * y, m[1]);
-      AtA += basis[i] * basis[i].t();
-      Atb += basis[i] * values_[i];
-    }
-    cv::Vec<double, kLighting> coef;
-    cv::solve(AtA, Atb, coef, cv::DECOMP_SVD);
-    r->resize(pixels_.size());
-    double cost = 0;
-    for (std::size_t i = 0; i < pixels_.size(); ++i) {
-      (*r)[i] = values_[i] - basis[i].dot(coef);
-      cost += (*r)[i] * (*r)[i];
-    }
-    return cost;
+    return *cached_;
   }
 
-  double variance() const { return variance_; }
+ public:
   std::size_t size() const { return pixels_.size(); }
 
  private:
@@ -213,7 +279,8 @@ TemplateFit fit_tag_template(const cv::Mat& grey, const std::array<cv::Point2d, 
   if (!prob.select_pixels(p)) return out;
 
   std::vector<double> r, r2;
-  double cost = prob.residuals(p, &r);
+  Problem::LightingFit light, light2;
+  double cost = prob.residuals(p, &r, &light);
   double lambda = 1e-3;
   const std::array<double, Params::kCount> step = {0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.005, 0.005, 0.005};
   int it = 0;
@@ -221,13 +288,21 @@ TemplateFit fit_tag_template(const cv::Mat& grey, const std::array<cv::Point2d, 
     // Jacobian by forward differences; the fitted pixels stay those of this iteration's start.
     const std::size_t n = r.size();
     cv::Mat J(static_cast<int>(n), Params::kCount, CV_64F);
-    for (int k = 0; k < Params::kCount; ++k) {
+    for (int k = 0; k < 8; ++k) {
       Params q = p;
       q.v[static_cast<std::size_t>(k)] += step[static_cast<std::size_t>(k)];
-      prob.residuals(q, &r2);
+      prob.residuals_at(q, light.coef, &r2);
       for (std::size_t i = 0; i < n; ++i)
         J.at<double>(static_cast<int>(i), k) = (r2[i] - r[i]) / step[static_cast<std::size_t>(k)];
     }
+    prob.blur_columns(p, light.coef, &J);
+    // With the lighting held, the columns also carry what a change of lighting would explain:
+    // projected onto the complement of the lighting's basis (J - B (B'B)^-1 B'J), they give
+    // the step of the corners and blur with the lighting solved at every point.
+    const cv::Mat B(static_cast<int>(n), kLighting, CV_64F, light.basis.data());
+    cv::Mat BtJ = B.t() * J, proj;
+    cv::solve(cv::Mat(light.normal), BtJ, proj, cv::DECOMP_SVD);
+    J -= B * proj;
     const cv::Mat rv(static_cast<int>(n), 1, CV_64F, r.data());
     const cv::Mat JtJ = J.t() * J, Jtr = J.t() * rv;
     bool improved = false;
@@ -245,11 +320,12 @@ TemplateFit fit_tag_template(const cv::Mat& grey, const std::array<cv::Point2d, 
       Params q = p;
       for (int k = 0; k < Params::kCount; ++k) q.v[static_cast<std::size_t>(k)] += delta.at<double>(k);
       keep_positive(&q.v[8], &q.v[9], &q.v[10]);
-      const double c = prob.residuals(q, &r2);
+      const double c = prob.residuals(q, &r2, &light2);
       if (c < cost) {
         moved = 0;
         for (int k = 0; k < 8; ++k) moved = std::max(moved, std::abs(delta.at<double>(k)));
         p = q, cost = c, r = r2, improved = true;
+        std::swap(light, light2);
         lambda = std::max(lambda / 3, 1e-7);
       } else {
         lambda *= 4;

@@ -7,8 +7,10 @@
 // the family's image of the tag (every cell, the margin ring included), mapped into the frame
 // through the homography of the four corners and blurred by an elliptic Gaussian (defocus and
 // motion streaks), against the frame's pixels, with the lighting (offset and gain, each a plane
-// across the tag) and the level of what lies beyond the tag image solved in closed form. The blur's two sigmas and direction are fitted with
-// the corners (Gauss-Newton with Levenberg damping, numeric derivatives).
+// across the tag) and the level of what lies beyond the tag image solved in closed form. The blur's covariance is fitted with
+// the corners (Gauss-Newton with Levenberg damping, the lighting projected out of each step as
+// in variable projection): the corners' derivatives by differences with the lighting held, the
+// blur's in closed form (the heat equation: half the blurred template's second derivatives).
 
 #include <array>
 

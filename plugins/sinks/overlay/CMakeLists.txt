@@ -15,5 +15,10 @@ exec xvfb-run -a \"$1\" \"$2\" --set source.duration_s=1 --set sinks.0.path=\"$3
 --set 'sinks.1={plugin: overlay, display: true}' --quiet"
                    live_window $<TARGET_FILE:yolotag-run> ${PROJECT_SOURCE_DIR}/pipelines/default.yaml
                    ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(test_overlay_live_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # No session bus: Qt's highgui connects to one, and libdbus, finding no address, forks
+  # dbus-launch from the already multithreaded process; under AddressSanitizer the child then
+  # deadlocks in the allocator's lock (a hang) or jumps wild (a SEGV), 2 of 11 runs. With an
+  # address that fails at once, 0 of 20.
+  set_tests_properties(test_overlay_live_window_xvfb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+                       ENVIRONMENT "DBUS_SESSION_BUS_ADDRESS=unix:path=/dev/null")
 endif()

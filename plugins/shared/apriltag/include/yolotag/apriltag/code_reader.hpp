@@ -81,7 +81,8 @@ class CodeReader {
   static std::optional<SoftLimits> default_soft_limits(const std::string& family);
   // The soft-decision read against the codes of `ids` only (e.g. the map's; ids outside the
   // family are ignored): the next nearest pair is among those codes and their rotations, so
-  // with few candidates a wider max_distance keeps the same gap (default_soft_limits_among).
+  // with few candidates a wider max_distance keeps the same risk (the yolov8 detector's
+  // map_soft_max_distance / map_soft_min_gap, chosen on validation).
   CodeReading read_soft_among(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
                               const std::vector<int>& ids, const SoftLimits& limits) const;
 
@@ -124,10 +125,11 @@ class CodeReader {
   Samples sample(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners) const;
   // The bits sampled through the corners (sampled order) and the reading's contrast and margin.
   std::vector<int> sample_bits(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners, CodeReading* out) const;
-  // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and
-  // ok, id and rotation when within max_hamming and the contrast is positive.
+  // read_soft over `candidates` (indices into codes_).
   CodeReading soft_match(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
                          const std::vector<int>& candidates, const SoftLimits& limits) const;
+  // The nearest of `candidates` (indices into codes_) under the 4 rotations: sets hamming, and
+  // ok, id and rotation when within max_hamming and the contrast is positive.
   void match(const std::vector<int>& bits, const std::vector<int>& candidates, int max_hamming, CodeReading* out) const;
   // The sampled bits read in rotation k as a code word, most significant bit first.
   std::uint64_t word_at(const std::vector<int>& bits, int k) const;

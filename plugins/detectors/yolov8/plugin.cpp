@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +32,7 @@
 #include "model_spec.hpp"
 #include "onnx_check.hpp"
 #include "region_decoder.hpp"
+#include "region_decoder_pool.hpp"
 #include "region_tracker.hpp"
 #include "template_fit.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
@@ -262,11 +265,18 @@ class Yolov8Detector final : public Detector {
                                        : yolotag::apriltag::CodeReader::default_max_hamming(family);
     };
     decoder_.reset();
+    decoder_pool_.reset();
     code_reader_.reset();
     try {
       decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
-      if (p.get_bool("decode"))
-        decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
+      const int decode_max_hamming = static_cast<int>(p.get_int("decode_max_hamming"));
+      if (p.get_bool("decode")) {
+        decoder_pool_ = std::make_unique<yv::RegionDecoderPool>(
+            [family, decode_max_hamming] { return std::make_unique<yv::RegionDecoder>(family, decode_max_hamming, 0.0); });
+        // One decoder per thread now, not on the first frame (each builds the family's tables).
+        std::vector<yv::RegionDecoderPool::Lease> warm;
+        for (int t = 0; t < threads_; ++t) warm.push_back(decoder_pool_->borrow());
+      }
       if (spec_.class_agnostic && p.get_bool("read_code")) {
         code_reader_ = std::make_unique<yolotag::apriltag::CodeReader>(
             family, code_max_hamming());
@@ -426,120 +436,52 @@ class Yolov8Detector final : public Detector {
     }
     cands = yv::nms(std::move(cands), nms_iou_, true, max_det_ * 2);
     if (grey.empty() && (decode_full_ || refine_ || code_reader_)) grey = grey_of(frame);
-    RegionDecoderRef decoder = decode_full_ ? decoder_.get() : nullptr;
-
-    struct Item {
-      Detection det;
-      bool decoded = false;
-    };
-    std::vector<Item> items;
+    std::vector<yv::Candidate> mine;
     for (yv::Candidate& c : cands) {
       // A class-agnostic model's class is the family: other families' markers are not ours
       // (a one-class model's markers all are candidates; the decode rejects other families).
       if (spec_.class_agnostic && c.cls != target_class_) continue;
       yv::to_image(&c, lb);
-      Item it;
-      Detection& d = it.det;
-      d.detector = "yolov8";
-      d.confidence = c.score;
-      d.box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
-      d.id = spec_.class_agnostic ? -1 : class_to_id(c.cls);
-      if (decoder) {
-        // Class-aware NMS can leave boxes of two classes on one marker: once a marker has
-        // decoded, a weaker box over it needs no second decode (it would be a duplicate).
+      mine.push_back(c);
+    }
+    // Each candidate's decode, refinement and reads are independent of the others': on the
+    // threads the network ran on, which are idle now.
+    std::vector<std::optional<Item>> examined(mine.size());
+    const auto examine_range = [&](const cv::Range& range) {
+      std::optional<yv::RegionDecoderPool::Lease> lease;
+      if (decode_full_) lease.emplace(decoder_pool_->borrow());
+      for (int i = range.start; i < range.end; ++i)
+        examined[static_cast<std::size_t>(i)] = examine(mine[static_cast<std::size_t>(i)], grey, frame,
+                                                        lease ? lease->get() : nullptr);
+    };
+    const int n = static_cast<int>(mine.size());
+    if (threads_ > 1 && n > 1) {
+      std::exception_ptr failure;
+      std::mutex failure_mutex;
+      cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+        try {
+          examine_range(r);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }, n);
+      if (failure) std::rethrow_exception(failure);
+    } else {
+      examine_range(cv::Range(0, n));
+    }
+
+    std::vector<Item> items;
+    for (std::optional<Item>& e : examined) {
+      if (!e) continue;
+      // Class-aware NMS can leave boxes of two classes on one marker: once a marker has
+      // decoded, a weaker box over it is a duplicate.
+      if (decode_full_) {
         bool covered = false;
-        for (const Item& k : items)
-          covered = covered || (k.decoded && overlap(k.det.box, d.box) > duplicate_iou_);
+        for (const Item& k : items) covered = covered || (k.decoded && overlap(k.det.box, e->network_box) > duplicate_iou_);
         if (covered) continue;
-        if (auto m = decoder->decode(grey, d.box, decode_margin_, decode_min_side_)) {
-          if (!spec_.class_agnostic && !keep_unknown_ && !known_id(m->id)) continue;
-          d.id = m->id;
-          d.corners = m->corners;
-          d.box = box_of(d.corners);
-          it.decoded = true;
-        }
       }
-      if (!it.decoded) {
-        if (decoder && c.score < fallback_) continue;
-        if (spec_.class_agnostic && !code_reader_) continue;  // no id without a decode
-        // A marker cut by the image edge never decodes, and the network's corners for it are
-        // guesses: in the sim's flights, detections within 10 px of the border had corners
-        // 4-6 px off on average (one pulled a pose by 10 cm), those further in 0.14 px. A
-        // class-agnostic model's such marker is kept only where its corners could be measured
-        // (each edge's visible part re-found) and its code reads through them.
-        const bool at_border = edge_margin_ > 0 && near_border(d.box, frame.image.cols, frame.image.rows, edge_margin_);
-        if (at_border && !(spec_.class_agnostic && refine_)) continue;
-        if (use_kpts_ && c.has_kpts) {
-          for (int k = 0; k < 4; ++k) d.corners[k] = cv::Point2d(c.kpts[k].x, c.kpts[k].y);
-        } else {
-          const cv::Rect2d& b = d.box;
-          d.corners = {cv::Point2d(b.x, b.y), cv::Point2d(b.x + b.width, b.y),
-                       cv::Point2d(b.x + b.width, b.y + b.height), cv::Point2d(b.x, b.y + b.height)};
-        }
-        if (!spec_.class_agnostic) {
-          if (refine_) yv::refine_corners(grey, &d.corners);
-        } else {
-          // The network's corners come in the image-based order; the code says which is the
-          // tag's top-left (rotation), and a crop whose bits match no code is not a marker.
-          const std::array<cv::Point2d, 4> net_corners = d.corners;
-          yv::RefineOptions ro = code_refine_;
-          ro.allow_cut = at_border;
-          bool measured = refine_ && yv::refine_corners(grey, &d.corners, ro);
-          yolotag::apriltag::CodeReading r;
-          if (!at_border || measured) r = code_reader_->read(grey, d.corners);
-          // Where that did not read, the network's corners may be further off than the fine
-          // search reaches (large, steeply tilted markers: 5-20 % of the side): search wider.
-          std::optional<std::array<cv::Point2d, 4>> wide;
-          if (!r.ok && refine_) {
-            wide = net_corners;
-            if (yv::refine_corners_wide(grey, &*wide, ro)) {
-              const yolotag::apriltag::CodeReading rw = code_reader_->read(grey, *wide);
-              if (rw.ok) r = rw, d.corners = *wide, measured = true;
-            } else {
-              wide.reset();
-            }
-          }
-          // Blur leaves bits near the threshold, which the bit-by-bit read gets wrong: weigh
-          // each by how clearly it lies on its side.
-          const bool bit_read = r.ok;
-          if (!r.ok && soft_limits_ && measured)
-            r = code_reader_->read_soft(grey, d.corners, *soft_limits_);
-          if (!r.ok && soft_limits_ && wide) {
-            const yolotag::apriltag::CodeReading rw = code_reader_->read_soft(grey, *wide, *soft_limits_);
-            if (rw.ok) r = rw, d.corners = *wide, measured = true;
-          }
-          // Few candidate codes tolerate more errors (blur, noise) at the same risk: the map's
-          // codes, bit by bit, then softly; also through the network's corners where blur left
-          // no edge to refine, since the template fit below then measures them (or drops the
-          // marker). Never through unmeasured corners at the border.
-          if (!r.ok && !map_ids_.empty() && (!at_border || measured)) {
-            if (map_max_hamming_ > 0) r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
-            if (!r.ok) r = code_reader_->read_soft_among(grey, d.corners, map_ids_, map_soft_);
-          }
-          if (!r.ok && !map_ids_.empty() && wide) {
-            const yolotag::apriltag::CodeReading rw = code_reader_->read_soft_among(grey, *wide, map_ids_, map_soft_);
-            if (rw.ok) r = rw, d.corners = *wide, measured = true;
-          }
-          if (!r.ok) continue;  // at the border: never read through unmeasured corners
-          const bool read_blurred = !bit_read;  // softly, or against the map's codes
-          d.id = r.id;
-          d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
-          if (read_blurred) {
-            // A marker that reads only softly is mostly blurred across its cells: its edges'
-            // steps are pulled by the cells beside them (on the hard flights its corners were
-            // 1.0-1.3 px off, the quad 2 % too large). Its code now known, its corners are fitted
-            // to its whole blurred image instead (0.2-0.3 px there); dropped where that fit does
-            // not hold. Where the fit finds the blur small against a cell (a large marker read
-            // softly for noise or glare), the edges' steps are the edges: they stay.
-            const yv::TemplateFit fit = yv::fit_tag_template(
-                grey, d.corners, yolotag::apriltag::family_tag_image(code_reader_->family(), d.id));
-            if (!fit.ok) continue;
-            if (fit.sigma_cells >= kFitMinBlurCells) d.corners = fit.corners;
-          }
-          d.box = box_of(d.corners);
-        }
-      }
-      items.push_back(std::move(it));
+      items.push_back(std::move(*e));
     }
     // One detection per marker: decoded before undecoded, then by score.
     std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
@@ -564,7 +506,115 @@ class Yolov8Detector final : public Detector {
     return out;
   }
 
-  using RegionDecoderRef = const yv::RegionDecoder*;
+  struct Item {
+    Detection det;
+    cv::Rect2d network_box;  // the network's box, before a decode replaced it
+    bool decoded = false;
+  };
+
+  // One candidate of the network (in image coordinates): its decode in the region, else its
+  // corners refined and its code read through them; nullopt where it is not kept. Touches no
+  // state but `decoder`'s, so candidates can be examined in parallel.
+  std::optional<Item> examine(const yv::Candidate& c, const cv::Mat& grey, const Frame& frame,
+                              const yv::RegionDecoder* decoder) const {
+    Item it;
+    it.network_box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
+    Detection& d = it.det;
+    d.detector = "yolov8";
+    d.confidence = c.score;
+    d.box = cv::Rect2d(c.box.x, c.box.y, c.box.width, c.box.height);
+    d.id = spec_.class_agnostic ? -1 : class_to_id(c.cls);
+    if (decoder) {
+      if (auto m = decoder->decode(grey, d.box, decode_margin_, decode_min_side_)) {
+        if (!spec_.class_agnostic && !keep_unknown_ && !known_id(m->id)) return std::nullopt;
+        d.id = m->id;
+        d.corners = m->corners;
+        d.box = box_of(d.corners);
+        it.decoded = true;
+      }
+    }
+    if (!it.decoded) {
+      if (decoder && c.score < fallback_) return std::nullopt;
+      if (spec_.class_agnostic && !code_reader_) return std::nullopt;  // no id without a decode
+      // A marker cut by the image edge never decodes, and the network's corners for it are
+      // guesses: in the sim's flights, detections within 10 px of the border had corners
+      // 4-6 px off on average (one pulled a pose by 10 cm), those further in 0.14 px. A
+      // class-agnostic model's such marker is kept only where its corners could be measured
+      // (each edge's visible part re-found) and its code reads through them.
+      const bool at_border = edge_margin_ > 0 && near_border(d.box, frame.image.cols, frame.image.rows, edge_margin_);
+      if (at_border && !(spec_.class_agnostic && refine_)) return std::nullopt;
+      if (use_kpts_ && c.has_kpts) {
+        for (int k = 0; k < 4; ++k) d.corners[k] = cv::Point2d(c.kpts[k].x, c.kpts[k].y);
+      } else {
+        const cv::Rect2d& b = d.box;
+        d.corners = {cv::Point2d(b.x, b.y), cv::Point2d(b.x + b.width, b.y),
+                     cv::Point2d(b.x + b.width, b.y + b.height), cv::Point2d(b.x, b.y + b.height)};
+      }
+      if (!spec_.class_agnostic) {
+        if (refine_) yv::refine_corners(grey, &d.corners);
+      } else {
+        // The network's corners come in the image-based order; the code says which is the
+        // tag's top-left (rotation), and a crop whose bits match no code is not a marker.
+        const std::array<cv::Point2d, 4> net_corners = d.corners;
+        yv::RefineOptions ro = code_refine_;
+        ro.allow_cut = at_border;
+        bool measured = refine_ && yv::refine_corners(grey, &d.corners, ro);
+        yolotag::apriltag::CodeReading r;
+        if (!at_border || measured) r = code_reader_->read(grey, d.corners);
+        // Where that did not read, the network's corners may be further off than the fine
+        // search reaches (large, steeply tilted markers: 5-20 % of the side): search wider.
+        std::optional<std::array<cv::Point2d, 4>> wide;
+        if (!r.ok && refine_) {
+          wide = net_corners;
+          if (yv::refine_corners_wide(grey, &*wide, ro)) {
+            const yolotag::apriltag::CodeReading rw = code_reader_->read(grey, *wide);
+            if (rw.ok) r = rw, d.corners = *wide, measured = true;
+          } else {
+            wide.reset();
+          }
+        }
+        // Blur leaves bits near the threshold, which the bit-by-bit read gets wrong: weigh
+        // each by how clearly it lies on its side.
+        const bool bit_read = r.ok;
+        if (!r.ok && soft_limits_ && measured)
+          r = code_reader_->read_soft(grey, d.corners, *soft_limits_);
+        if (!r.ok && soft_limits_ && wide) {
+          const yolotag::apriltag::CodeReading rw = code_reader_->read_soft(grey, *wide, *soft_limits_);
+          if (rw.ok) r = rw, d.corners = *wide, measured = true;
+        }
+        // Few candidate codes tolerate more errors (blur, noise) at the same risk: the map's
+        // codes, bit by bit, then softly; also through the network's corners where blur left
+        // no edge to refine, since the template fit below then measures them (or drops the
+        // marker). Never through unmeasured corners at the border.
+        if (!r.ok && !map_ids_.empty() && (!at_border || measured)) {
+          if (map_max_hamming_ > 0) r = code_reader_->read_among(grey, d.corners, map_ids_, map_max_hamming_);
+          if (!r.ok) r = code_reader_->read_soft_among(grey, d.corners, map_ids_, map_soft_);
+        }
+        if (!r.ok && !map_ids_.empty() && wide) {
+          const yolotag::apriltag::CodeReading rw = code_reader_->read_soft_among(grey, *wide, map_ids_, map_soft_);
+          if (rw.ok) r = rw, d.corners = *wide, measured = true;
+        }
+        if (!r.ok) return std::nullopt;  // at the border: never read through unmeasured corners
+        const bool read_blurred = !bit_read;  // softly, or against the map's codes
+        d.id = r.id;
+        d.corners = yolotag::apriltag::CodeReader::tag_corners(d.corners, r.rotation);
+        if (read_blurred) {
+          // A marker that reads only softly is mostly blurred across its cells: its edges'
+          // steps are pulled by the cells beside them (on the hard flights its corners were
+          // 1.0-1.3 px off, the quad 2 % too large). Its code now known, its corners are fitted
+          // to its whole blurred image instead (0.2-0.3 px there); dropped where that fit does
+          // not hold. Where the fit finds the blur small against a cell (a large marker read
+          // softly for noise or glare), the edges' steps are the edges: they stay.
+          const yv::TemplateFit fit = yv::fit_tag_template(
+              grey, d.corners, yolotag::apriltag::family_tag_image(code_reader_->family(), d.id));
+          if (!fit.ok) return std::nullopt;
+          if (fit.sigma_cells >= kFitMinBlurCells) d.corners = fit.corners;
+        }
+        d.box = box_of(d.corners);
+      }
+    }
+    return it;
+  }
 
   // The frame in grey (a view of it when it is grey already).
   cv::Mat grey_of(const Frame& frame) const {
@@ -614,7 +664,8 @@ class Yolov8Detector final : public Detector {
   yv::ModelSpec spec_;
   cv::dnn::Net net_;
   std::vector<std::string> out_names_;
-  std::unique_ptr<yv::RegionDecoder> decoder_;
+  std::unique_ptr<yv::RegionDecoder> decoder_;  // track: true, the predicted regions'
+  std::unique_ptr<yv::RegionDecoderPool> decoder_pool_;  // decode: true, the whole frame's candidates
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
   yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
   std::optional<yolotag::apriltag::SoftLimits> soft_limits_;  // none: no soft-decision read

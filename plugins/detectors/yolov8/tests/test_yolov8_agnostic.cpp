@@ -13,6 +13,7 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "yolotag/apriltag/tag_renderer.hpp"
@@ -262,6 +263,63 @@ TEST(Yolov8Agnostic, ReadsMoreBlurredMarkersAgainstTheMapsIdsAndNoOtherIdAsOneOf
   }
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(n_map, n_without);
+}
+
+TEST(Yolov8Agnostic, CandidatesExaminedInParallelGiveTheSerialDetections) {
+  // The network's candidates are decoded, refined and read on the plugin's threads at once
+  // (each with its own libapriltag decoder): the detections must be those of one thread, in
+  // the same order, on frames where every path runs (sharp markers libapriltag decodes, blurred
+  // ones read softly or against the map's ids and fitted, markers cut by the edge). cv::
+  // setNumThreads is process-wide, so the network runs on the same threads for both: only the
+  // plugin's own examination differs.
+  const LandmarkMap markers = grid(300, 4, 2, 0.10, 0.3, 15, 45.0);
+  yolotag::testkit::HarnessOptions o;
+  o.map = std::make_shared<const LandmarkMap>(
+      std::vector<Landmark>(markers.landmarks().begin(), markers.landmarks().begin() + 4), "tag36h11");
+  PluginHarness parallel("plugin: yolov8\nmodel: " + kModel + "\nread_map_codes: true\nthreads: 2",
+                         PluginKind::kDetector, o);
+  PluginHarness serial("plugin: yolov8\nmodel: " + kModel + "\nread_map_codes: true\nthreads: 1",
+                       PluginKind::kDetector, o);
+  static const yolotag::apriltag::TagRenderer renderer(camera());
+  Eigen::Isometry3d cut_view = view(1.4, 0, 0);
+  cut_view.translation() += Eigen::Vector3d(-0.64, -0.44, 0);
+  int cut = 0;
+  for (const Landmark& lm : markers.landmarks()) {
+    int outside = 0;
+    for (const Eigen::Vector3d& w : lm.world_corners()) {
+      cv::Point2d px;
+      ASSERT_TRUE(camera().project(cut_view.inverse() * w, &px));
+      outside += px.x < -0.5 || px.y < -0.5 || px.x > camera().width() - 0.5 || px.y > camera().height() - 0.5;
+    }
+    cut += outside > 0 && outside < 4;
+  }
+  ASSERT_GT(cut, 0) << "the last view cuts no marker";
+  std::printf("the last view cuts %d markers by the image edge\n", cut);
+  std::size_t compared = 0;
+  for (const auto& [pose, sigma] : std::vector<std::pair<Eigen::Isometry3d, double>>{
+           {view(1.4, 0, 0), 0.0}, {view(1.4, 0, 0), 2.0}, {view(1.4, 0, 0), 3.0}, {view(1.5, 40, 30), 1.5},
+           {cut_view, 0.0}}) {
+    yolotag::Frame f;
+    cv::Mat grey = renderer.render(markers, "tag36h11", pose);
+    if (sigma > 0) cv::GaussianBlur(grey, grey, cv::Size(), sigma);
+    cv::cvtColor(grey, f.image, cv::COLOR_GRAY2BGR);
+    cv::setNumThreads(2);
+    const std::vector<Detection> a = parallel.detect(f);
+    cv::setNumThreads(2);
+    const std::vector<Detection> b = serial.detect(f);
+    std::printf("defocus %.1f px: %zu detections on 2 threads, %zu on 1\n", sigma, a.size(), b.size());
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].id, b[i].id) << "detection " << i;
+      EXPECT_EQ(a[i].confidence, b[i].confidence) << "detection " << i;
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_EQ(a[i].corners[k].x, b[i].corners[k].x) << "detection " << i << " corner " << k;
+        EXPECT_EQ(a[i].corners[k].y, b[i].corners[k].y) << "detection " << i << " corner " << k;
+      }
+    }
+    compared += a.size();
+  }
+  EXPECT_GE(compared, 20u);  // the frames hold 40 markers; most are found
 }
 
 TEST(Yolov8Agnostic, TheConfiguredFamilyDecidesWhatIsKept) {

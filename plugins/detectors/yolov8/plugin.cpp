@@ -639,8 +639,7 @@ class Yolov8Detector final : public Detector {
   }
 
   std::vector<cv::Mat> run_network(const cv::Mat& input) {
-    cv::Mat blob = cv::dnn::blobFromImage(input, 1.0 / 255.0, cv::Size(), cv::Scalar(), false, false, CV_32F);
-    net_.setInput(blob);
+    net_.setInput(yv::input_blob(input));
     std::vector<cv::Mat> outs;
     net_.forward(outs, out_names_);
     return outs;

@@ -35,6 +35,19 @@ cv::Mat letterbox(const cv::Mat& bgr, const Letterbox& lb, int pad_value) {
   return out;
 }
 
+cv::Mat input_blob(const cv::Mat& bgr) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  const int size[] = {1, 3, bgr.rows, bgr.cols};
+  cv::Mat blob(4, size, CV_32F);
+  std::vector<cv::Mat> channels;
+  cv::split(bgr, channels);
+  for (int c = 0; c < 3; ++c) {
+    cv::Mat plane(bgr.rows, bgr.cols, CV_32F, blob.ptr<float>(0, c));
+    channels[static_cast<std::size_t>(c)].convertTo(plane, CV_32F, 1.0 / 255.0);
+  }
+  return blob;
+}
+
 namespace {
 
 inline float sigmoid(float x) { return 1.f / (1.f + std::exp(-x)); }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/dnn.hpp>
 
 #include "decode.hpp"
 #include "model_spec.hpp"
@@ -177,6 +178,23 @@ TEST(Yolov8Decode, LetterboxMatchesTheTrainingRule) {
   EXPECT_NEAR(c.kpts[0].x, 100 / lb.scale - 0.5, 1e-3);
   EXPECT_NEAR(c.kpts[0].y, 50 / lb.scale - 0.5, 1e-3);
   EXPECT_NEAR(c.box.width, 20 / lb.scale, 1e-3);
+}
+
+TEST(Yolov8Decode, InputBlobIsOpenCvsBlobFromImage) {
+  // The plugin's own conversion must feed the network exactly what blobFromImage did (the model
+  // was checked against PyTorch through it): random images, the network's sizes and an odd one.
+  cv::RNG rng(7);
+  for (const cv::Size size : {cv::Size(448, 256), cv::Size(320, 192), cv::Size(37, 11)}) {
+    cv::Mat img(size, CV_8UC3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    const cv::Mat want = cv::dnn::blobFromImage(img, 1.0 / 255.0, cv::Size(), cv::Scalar(), false, false, CV_32F);
+    const cv::Mat got = yv::input_blob(img);
+    ASSERT_EQ(got.dims, 4);
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(got.size[i], want.size[i]) << "dimension " << i;
+    ASSERT_EQ(got.type(), CV_32F);
+    EXPECT_EQ(cv::countNonZero(got.reshape(1, 1) != want.reshape(1, 1)), 0) << size;
+  }
+  EXPECT_ANY_THROW(yv::input_blob(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0))));
 }
 
 TEST(Yolov8Decode, SidecarIsReadAndBadOnesNamed) {

@@ -234,6 +234,23 @@ def augment_noise(img, rng):
     return np.clip(img.astype(np.float32) + noise, 0, 255).astype(np.uint8)
 
 
+def train_outside_corners(lab, nkpt, w, h):
+    """Marks the known corners outside the image visible, so that the keypoint loss trains them:
+    a marker cut by the image's edge then has its hidden corners predicted where they are (the
+    C++ plugin re-finds the visible parts of its edges from them), not left untrained (the
+    network otherwise pulls them into the image). Corners of unknown position (NaN) and hidden
+    corners inside the image stay invisible."""
+    if len(lab) == 0 or nkpt == 0:
+        return lab
+    out = lab.copy()
+    kx, ky = out[:, 5::3][:, :nkpt], out[:, 6::3][:, :nkpt]
+    with np.errstate(invalid="ignore"):
+        outside = np.isfinite(kx) & np.isfinite(ky) & ((kx < -0.5) | (kx > w - 0.5) | (ky < -0.5) | (ky > h - 0.5))
+    v = out[:, 7::3][:, :nkpt]
+    out[:, 7::3][:, :nkpt] = np.where(outside, 2.0, v)
+    return out
+
+
 def canonicalise_corners(lab, nkpt):
     """Reorders each marker's corners so that the first is the one nearest the image's top-left
     direction from the marker's centre, keeping their cyclic order (clockwise on screen). A
@@ -343,6 +360,8 @@ class Augmenter:
             img = augment_blur(img, rng)
         if rng.random() < cfg.get("noise", 0.3):
             img = augment_noise(img, rng)
+        if cfg.get("kpt_outside", False):
+            lab = train_outside_corners(lab, ds.nkpt, ds.w, ds.h)
         if cfg.get("canonical_corners", False):
             lab = canonicalise_corners(lab, ds.nkpt)
         return img, lab

@@ -26,9 +26,10 @@ case "$RUN" in
   agnostic1_w0125_448) OUT="$ROOT/plugins/detectors/yolov8/models/training_agnostic1" ;;
   agnostic2_w0125_448) OUT="$ROOT/plugins/detectors/yolov8/models/training_agnostic2" ;;
   agnostic3_relu_w0125_448) OUT="$ROOT/plugins/detectors/yolov8/models/training_agnostic3_relu" ;;
+  agnostic4_cut_w0125_448) OUT="$ROOT/plugins/detectors/yolov8/models/training_agnostic4_cut" ;;
   agnostic_w0125_448) OUT="$ROOT/plugins/detectors/yolov8/models/training_agnostic" ;;
   *) echo "RUN=$RUN: not a run of this script (agnostic1_w0125_448, agnostic2_w0125_448,
-     agnostic3_relu_w0125_448 or agnostic_w0125_448)" >&2
+     agnostic3_relu_w0125_448, agnostic4_cut_w0125_448 or agnostic_w0125_448)" >&2
      exit 2 ;;
 esac
 CHUNKS="${CHUNKS:-24}"
@@ -50,7 +51,7 @@ else
   fi
   # the second one-class run also has 8 chunks with more tagStandard41h12 (profile train_41h12)
   MORE="true"
-  [ "$RUN" = agnostic2_w0125_448 ] || [ "$RUN" = agnostic3_relu_w0125_448 ] && \
+  [ "$RUN" = agnostic2_w0125_448 ] || [ "$RUN" = agnostic3_relu_w0125_448 ] || [ "$RUN" = agnostic4_cut_w0125_448 ] && \
     MORE="\"$PY\" generate.py --out \"$DATA\" --split train --start 12000 --count 4000 --chunk 500 --profile train_41h12"
   nohup nice -n 10 bash -c "\"$PY\" generate.py --out \"$DATA\" --split train --start 0 --count $((CHUNKS * 500)) --chunk 500; $MORE; $SIM" \
     >> "$ROOT/data/gen_train.log" 2>&1 &

@@ -18,7 +18,7 @@ sys.path.insert(0, HERE)
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from data import Augmenter, RamDataset, collate  # noqa: E402
+from data import Augmenter, RamDataset, collate, train_outside_corners  # noqa: E402
 from export import check_opencv, export  # noqa: E402
 from loss import YoloLoss  # noqa: E402
 from model import YOLOv8  # noqa: E402
@@ -47,6 +47,14 @@ def main():
             assert ((lab[:, 5::3][v] >= -0.5) & (lab[:, 5::3][v] <= w - 0.5)).all()
             n_aug += len(lab)
     assert n_aug > 0, "augmentation dropped every marker"
+
+    # kpt_outside: known corners outside the image become visible (trained), nothing else changes.
+    lab = np.array([[0, 0, 0, 30, 30, -8, 2, 0, 20, 2, 2, 20, 25, 2, -9, 24, 0],
+                    [0, 5, 5, 9, 9, float("nan"), float("nan"), 0, 9, 5, 2, 9, 9, 2, 5, 9, 0]], np.float32)
+    out = train_outside_corners(lab, 4, w, h)
+    assert out[0, 7::3].tolist() == [2, 2, 2, 2], out[0]
+    assert out[1, 7::3].tolist() == [0, 2, 2, 0], out[1]  # unknown, and hidden inside the image
+    assert np.array_equal(np.delete(out, np.s_[7::3], 1), np.delete(lab, np.s_[7::3], 1), equal_nan=True)
 
     model = YOLOv8(nc=8, width=0.125, depth=0.33, reg_max=8, nkpt=4)
     crit = YoloLoss(model)

@@ -141,7 +141,9 @@ class Yolov8Detector final : public Detector {
         "with the lab's eight ids)");
     s.add_double("map_soft_min_gap", 2.0).range(0, 64).describe(
         "read_map_codes: every other of the map's codes (and rotation) at least this much further");
-    s.add_int("threads", 2).range(1, 64).describe("OpenCV threads (DNN inference); process-wide in OpenCV");
+    s.add_int("threads", 2).range(1, 64).describe(
+        "OpenCV threads: the network's inference, then its candidates' decodes, refinements and code reads side by "
+        "side (the same detections as one thread); process-wide in OpenCV");
     s.add_bool("track", false).describe(
         "map-guided tracking: the network on the whole frame only every full_every frames, where no prediction "
         "is good, when a marker enters the view or a predicted one is not confirmed; in between, the predicted "

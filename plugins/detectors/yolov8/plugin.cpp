@@ -266,15 +266,19 @@ class Yolov8Detector final : public Detector {
       return p.has("code_max_hamming") ? static_cast<int>(p.get_int("code_max_hamming"))
                                        : yolotag::apriltag::CodeReader::default_max_hamming(family);
     };
+    // The region decoders of the whole frame's candidates (a pool, one per worker) and the
+    // tracker's are alike.
+    const int decode_max_hamming = static_cast<int>(p.get_int("decode_max_hamming"));
+    const auto make_decoder = [family, decode_max_hamming] {
+      return std::make_unique<yv::RegionDecoder>(family, decode_max_hamming, 0.0);
+    };
     decoder_.reset();
     decoder_pool_.reset();
     code_reader_.reset();
     try {
       decode_margin_ = p.has("decode_margin") ? p.get_double("decode_margin") : yv::RegionDecoder::default_margin(family);
-      const int decode_max_hamming = static_cast<int>(p.get_int("decode_max_hamming"));
       if (p.get_bool("decode")) {
-        decoder_pool_ = std::make_unique<yv::RegionDecoderPool>(
-            [family, decode_max_hamming] { return std::make_unique<yv::RegionDecoder>(family, decode_max_hamming, 0.0); });
+        decoder_pool_ = std::make_unique<yv::RegionDecoderPool>(make_decoder);
         // One decoder per thread now, not on the first frame (each builds the family's tables).
         std::vector<yv::RegionDecoderPool::Lease> warm;
         for (int t = 0; t < threads_; ++t) warm.push_back(decoder_pool_->borrow());
@@ -322,8 +326,7 @@ class Yolov8Detector final : public Detector {
       } catch (const std::exception& e) {
         throw ConfigError(p.has("family") ? "family" : "metadata", e.what());
       }
-      if (!decoder_)
-        decoder_ = std::make_unique<yv::RegionDecoder>(family, static_cast<int>(p.get_int("decode_max_hamming")), 0.0);
+      decoder_ = make_decoder();
       yv::RegionTrackerOptions o;
       o.decode_margin = decode_margin_;
       o.decode_min_side = p.get_double("track_min_side");
@@ -480,7 +483,8 @@ class Yolov8Detector final : public Detector {
       // decoded, a weaker box over it is a duplicate.
       if (decode_full_) {
         bool covered = false;
-        for (const Item& k : items) covered = covered || (k.decoded && overlap(k.det.box, e->network_box) > duplicate_iou_);
+        for (const Item& k : items)
+          covered = covered || (k.decoded && overlap(k.det.box, e->network_box) > duplicate_iou_);
         if (covered) continue;
       }
       items.push_back(std::move(*e));

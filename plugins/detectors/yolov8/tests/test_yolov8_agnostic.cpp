@@ -295,6 +295,7 @@ TEST(Yolov8Agnostic, CandidatesExaminedInParallelGiveTheSerialDetections) {
   }
   ASSERT_GT(cut, 0) << "the last view cuts no marker";
   std::printf("the last view cuts %d markers by the image edge\n", cut);
+  cv::setNumThreads(2);  // the serial harness's configure set 1
   std::size_t compared = 0;
   for (const auto& [pose, sigma] : std::vector<std::pair<Eigen::Isometry3d, double>>{
            {view(1.4, 0, 0), 0.0}, {view(1.4, 0, 0), 2.0}, {view(1.4, 0, 0), 3.0}, {view(1.5, 40, 30), 1.5},
@@ -303,9 +304,7 @@ TEST(Yolov8Agnostic, CandidatesExaminedInParallelGiveTheSerialDetections) {
     cv::Mat grey = renderer.render(markers, "tag36h11", pose);
     if (sigma > 0) cv::GaussianBlur(grey, grey, cv::Size(), sigma);
     cv::cvtColor(grey, f.image, cv::COLOR_GRAY2BGR);
-    cv::setNumThreads(2);
     const std::vector<Detection> a = parallel.detect(f);
-    cv::setNumThreads(2);
     const std::vector<Detection> b = serial.detect(f);
     std::printf("defocus %.1f px: %zu detections on 2 threads, %zu on 1\n", sigma, a.size(), b.size());
     ASSERT_EQ(a.size(), b.size());

@@ -4,13 +4,13 @@
 # core, which the plugin, its tests and the tools share.
 yolotag_add_plugin(yolov8 detector
   CORE_SOURCES src/model_spec.cpp src/onnx_check.cpp src/decode.cpp src/region_decoder.cpp src/corner_refine.cpp
-               src/template_fit.cpp
+               src/template_fit.cpp src/blurred_marker.cpp
                src/region_tracker.cpp
   LIBRARIES opencv_core opencv_imgproc opencv_dnn yaml-cpp yolotag_apriltag yolotag_common
   TESTS tests/test_yolov8_decode.cpp tests/test_yolov8_regions.cpp tests/test_yolov8_detector.cpp
         tests/test_yolov8_code_reader.cpp tests/test_yolov8_soft_read.cpp tests/test_yolov8_template_fit.cpp
         tests/test_yolov8_agnostic.cpp tests/test_yolov8_real_photographs.cpp
-        tests/test_yolov8_tracking.cpp
+        tests/test_yolov8_tracking.cpp tests/test_yolov8_blurred_read.cpp
   TEST_LIBRARIES opencv_imgcodecs opencv_imgproc yolotag_tag_render yolotag_eval
   TEST_PLUGINS yolotag_source_sim yolotag_solver_pnp yolotag_filter_kalman yolotag_sink_csv)
 # The shipped model, loaded when a pipeline gives no `model:` (its sidecar beside it).
@@ -43,6 +43,13 @@ target_link_libraries(yolov8-bench-images PRIVATE yolotag yolotag_eval yolotag_c
 yolotag_target_defaults(yolov8-bench-images)
 yolotag_not_in_sanitizer_trees(yolov8-bench-images)
 set_target_properties(yolov8-bench-images PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# calibrate-blurred-read: the blurred read's acceptance limits, chosen on a validation chunk.
+add_executable(calibrate-blurred-read tools/calibrate_blurred_read.cpp)
+target_link_libraries(calibrate-blurred-read PRIVATE yolotag yolotag_yolov8_core opencv_core opencv_imgcodecs Eigen3::Eigen)
+yolotag_target_defaults(calibrate-blurred-read)
+yolotag_not_in_sanitizer_trees(calibrate-blurred-read)
+set_target_properties(calibrate-blurred-read PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 if(YOLOTAG_BUILD_TESTS)
   # The training smoke test needs Debian's torch (and onnx for the export check).

@@ -34,7 +34,9 @@
 #include "region_decoder.hpp"
 #include "region_decoder_pool.hpp"
 #include "region_tracker.hpp"
+#include "blurred_marker.hpp"
 #include "template_fit.hpp"
+#include "yolotag/apriltag/blurred_code_reader.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
 #include "yolotag/apriltag/families.hpp"
 #include "yolotag/apriltag/tag_image.hpp"
@@ -126,6 +128,25 @@ class Yolov8Detector final : public Detector {
     s.add("soft_min_gap", ParamType::kDouble).optional().range(0, 16).describe(
         "soft_read: every other code (and rotation) at least this much further (default: the family's: "
         "tag36h11 2, tag25h9 2, tagStandard41h12 1.5)");
+    s.add_bool("blurred_read", false).describe(
+        "class-agnostic model: where no read above holds, read the code by maximum likelihood over the family's "
+        "code book (BlurredCodeReader: the marker's whole image modelled for each code, blurred, under the "
+        "lighting that fits it best; accepted within blurred_min_log_ratio and blurred_min_explained, and only "
+        "where no quad a cell over and no other family of the model explains the pixels better), through the "
+        "measured corners, the wide search's or the network's; the corners are then fitted to the blurred image "
+        "and the marker kept only where the code reads again through them. Reads markers blurred across their "
+        "cells that sampling each cell cannot");
+    s.add("blurred_min_score", ParamType::kDouble).optional().range(0, 1).describe(
+        "blurred_read: only candidates the network scores at least this (default: the model's pooled operating "
+        "threshold, its sidecar's conf, 0.2 for the shipped model; the read costs 10-20 ms a candidate, and the "
+        "family thresholds below it admit many candidates that are no marker of the family)");
+    s.add("blurred_min_log_ratio", ParamType::kDouble).optional().range(0, 1e6).describe(
+        "blurred_read: 0.5 * pixels * ln(next nearest code's residual / the nearest's) at least this (default: the "
+        "family's, BlurredCodeReader::default_limits, chosen on validation: tag36h11 120, tag25h9 15, "
+        "tagStandard41h12 80, tag16h5 15)");
+    s.add("blurred_min_explained", ParamType::kDouble).optional().range(0, 1).describe(
+        "blurred_read: the share of the pixels' variance the nearest code explains at least this (default: the "
+        "family's: tag36h11 0.8, tag25h9 0.85, tagStandard41h12 0.6, tag16h5 0.8)");
     s.add_bool("read_map_codes", false).describe(
         "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
         "the family's codes is read again against the map's ids only, bit by bit with up to "
@@ -305,6 +326,20 @@ class Yolov8Detector final : public Detector {
         if (p.has("soft_max_distance")) l.max_distance = p.get_double("soft_max_distance");
         if (p.has("soft_min_gap")) l.min_gap = p.get_double("soft_min_gap");
         soft_limits_ = l;
+      }
+    }
+    blurred_reader_.reset();
+    if (code_reader_ && p.get_bool("blurred_read")) {
+      blurred_limits_ = yolotag::apriltag::BlurredCodeReader::default_limits(family).value_or(
+          yolotag::apriltag::BlurredLimits{});
+      if (p.has("blurred_min_log_ratio")) blurred_limits_.min_log_ratio = p.get_double("blurred_min_log_ratio");
+      if (p.has("blurred_min_explained")) blurred_limits_.min_explained = p.get_double("blurred_min_explained");
+      blurred_min_score_ = static_cast<float>(
+          p.has("blurred_min_score") ? p.get_double("blurred_min_score") : std::max(spec_.confidence, 0.0));
+      try {
+        blurred_reader_ = std::make_unique<yolotag::apriltag::BlurredCodeReader>(family, spec_.families);
+      } catch (const std::exception& e) {
+        throw ConfigError("metadata", e.what());
       }
     }
     map_ids_.clear();
@@ -602,6 +637,21 @@ class Yolov8Detector final : public Detector {
           const yolotag::apriltag::CodeReading rw = code_reader_->read_soft_among(grey, *wide, map_ids_, map_soft_);
           if (rw.ok) r = rw, d.corners = *wide, measured = true;
         }
+        // Blur across the cells: the code whose whole modelled image fits best, through the measured
+        // corners, the wide search's, or the network's where blur left no edge to refine (the fit
+        // below then measures them). Never through unmeasured corners at the border.
+        std::optional<yv::BlurredMarker> by_likelihood;
+        if (!r.ok && blurred_reader_ && c.score >= blurred_min_score_ && (!at_border || measured)) {
+          by_likelihood = yv::read_blurred_marker(grey, d.corners, *blurred_reader_, blurred_limits_);
+          if (!by_likelihood && wide) by_likelihood = yv::read_blurred_marker(grey, *wide, *blurred_reader_, blurred_limits_);
+          if (by_likelihood) {
+            // Its corners are fitted already, in the tag's order.
+            d.id = by_likelihood->id;
+            d.corners = by_likelihood->corners;
+            d.box = box_of(d.corners);
+            return it;
+          }
+        }
         if (!r.ok) return std::nullopt;  // at the border: never read through unmeasured corners
         const bool read_blurred = !bit_read;  // softly, or against the map's codes
         d.id = r.id;
@@ -676,6 +726,9 @@ class Yolov8Detector final : public Detector {
   std::unique_ptr<yolotag::apriltag::CodeReader> code_reader_;
   yv::RefineOptions code_refine_;  // the refinement before a code read: the family's polarity
   std::optional<yolotag::apriltag::SoftLimits> soft_limits_;  // none: no soft-decision read
+  std::unique_ptr<yolotag::apriltag::BlurredCodeReader> blurred_reader_;  // none: no blurred read
+  yolotag::apriltag::BlurredLimits blurred_limits_;
+  float blurred_min_score_ = 0.f;
   yolotag::apriltag::SoftLimits map_soft_;  // read_map_codes: the soft read against the map's ids
   std::vector<int> map_ids_;  // read_map_codes: the map's ids, read with map_max_hamming_ errors
   int map_max_hamming_ = -1;  // < 0: no reading against the map

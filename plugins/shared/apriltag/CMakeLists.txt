@@ -9,6 +9,7 @@ set_target_properties(apriltag::apriltag apriltag::apriltag-utils PROPERTIES IMP
 
 yolotag_add_shared_library(apriltag NO_SDK
   SOURCES src/families.cpp src/corner_convention.cpp src/tag_image.cpp src/code_reader.cpp
+          src/blurred_code_reader.cpp
   LIBRARIES apriltag::apriltag apriltag::apriltag-utils opencv_core opencv_imgproc
   TESTS tests/test_apriltag_tables.cpp)
 

@@ -90,6 +90,14 @@ class CodeReader {
   static std::array<cv::Point2d, 4> tag_corners(const std::array<cv::Point2d, 4>& given, int rotation);
 
   const std::string& family() const { return family_; }
+  // The layout, for other readers of the same codes (BlurredCodeReader): per code bit in the
+  // sampled order, its cell in the family image; rotation k's permutation (code bit i, most
+  // significant first, is sampled bit permutation(k)[i]); the family's code words.
+  const std::vector<cv::Point2i>& bit_cells() const { return bit_cells_; }
+  const std::vector<int>& permutation(int k) const { return perms_.at(static_cast<std::size_t>(k)); }
+  const std::vector<std::uint64_t>& codes() const { return codes_; }
+  int border_start() const { return border_start_; }
+  int width_at_border() const { return width_at_border_; }
   // The square is lighter than its surround (tagStandard41h12), not the usual black on white.
   bool reversed_border() const { return reversed_border_; }
 

@@ -1,0 +1,35 @@
+#pragma once
+// A marker blurred across its cells, read and measured together: its code by likelihood through
+// the corners a caller has (apriltag::BlurredCodeReader::guess: one blur), its corners fitted to the image of
+// that code (fit_tag_template), and the code read again, with the limits and guards, through the
+// fitted corners. Corners a few pixels off (a network's on a blurred marker) cost the read its
+// likelihood ratio; once fitted to the nearest code's image they are the marker's (the fit is
+// ruled by the border and the cells the nearest code shares with the true one), and the second
+// read decides.
+
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "yolotag/apriltag/blurred_code_reader.hpp"
+
+namespace yolotag::yolov8 {
+
+struct BlurredMarker {
+  int id = -1;
+  std::array<cv::Point2d, 4> corners{};  // tag order (TL, TR, BR, BL), fitted
+  apriltag::BlurredReading reading;      // the second read's
+  double sigma_cells = 0.0;              // the fitted blur's larger sigma, in cells
+};
+
+// A first read explaining less than this of the pixels' variance is no marker worth a fit.
+constexpr double kBlurredFirstMinExplained = 0.3;
+
+// `corners` as CodeReader::read takes them. nullopt when the first read explains too little, the
+// fit fails, or the second read is refused or finds another code.
+std::optional<BlurredMarker> read_blurred_marker(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                                 const apriltag::BlurredCodeReader& reader,
+                                                 const apriltag::BlurredLimits& limits);
+
+}  // namespace yolotag::yolov8

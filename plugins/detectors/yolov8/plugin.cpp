@@ -146,7 +146,7 @@ class Yolov8Detector final : public Detector {
         "tagStandard41h12 80, tag16h5 15)");
     s.add("blurred_min_explained", ParamType::kDouble).optional().range(0, 1).describe(
         "blurred_read: the share of the pixels' variance the nearest code explains at least this (default: the "
-        "family's: tag36h11 0.8, tag25h9 0.85, tagStandard41h12 0.6, tag16h5 0.8)");
+        "family's: tag36h11 0.8, tag25h9 0.85, tagStandard41h12 0.8, tag16h5 0.8)");
     s.add_bool("read_map_codes", false).describe(
         "class-agnostic model in a pipeline with a map of the configured family: a code that matches none of "
         "the family's codes is read again against the map's ids only, bit by bit with up to "

@@ -18,4 +18,5 @@ mkdir -p "$(dirname "$OUT")"
   --detector "agnostic_448_c05={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [448, 256], confidence: 0.5, fallback_confidence: 0.5, threads: 2}" \
   --detector "agnostic_640={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [640, 384], threads: 2}" \
   --detector "agnostic_448_nocode={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [448, 256], read_code: false, threads: 2}" \
-  --detector "agnostic_448_bitread={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [448, 256], soft_read: false, threads: 2}"
+  --detector "agnostic_448_bitread={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [448, 256], soft_read: false, threads: 2}" \
+  --detector "agnostic_448_blurred={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [448, 256], blurred_read: true, threads: 2}"

@@ -24,4 +24,5 @@ mkdir -p "$(dirname "$OUT")"
   --detector "agnostic_448_c02={plugin: yolov8, model: $MODEL, family: FAMILY, confidence: 0.2, threads: 2}" \
   --detector "agnostic_640={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [640, 384], threads: 2}" \
   --detector "agnostic_800={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [800, 544], threads: 2}" \
-  --detector "agnostic_1056={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [1056, 800], threads: 2}"
+  --detector "agnostic_1056={plugin: yolov8, model: $MODEL, family: FAMILY, input_size: [1056, 800], threads: 2}" \
+  --detector "agnostic_448_blurred={plugin: yolov8, model: $MODEL, family: FAMILY, blurred_read: true, threads: 2}"

@@ -40,6 +40,8 @@ if [ "$DETSET" = agnostic ]; then
     --detector "agnostic_320={plugin: yolov8, model: $AGNOSTIC, input_size: [320, 192], threads: 2}"
     --detector "agnostic_448_bitread={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], soft_read: false, threads: 2}"
     --detector "agnostic_448_map={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], read_map_codes: true, threads: 2}"
+    --detector "agnostic_448_blurred={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], blurred_read: true, threads: 2}"
+    --detector "agnostic_448_map_blurred={plugin: yolov8, model: $AGNOSTIC, input_size: [448, 256], read_map_codes: true, blurred_read: true, threads: 2}"
   )
 fi
 i=0

@@ -346,12 +346,14 @@ BlurredReading BlurredCodeReader::fit_blurs(const cv::Mat& grey, const std::arra
 
 std::optional<BlurredLimits> BlurredCodeReader::default_limits(const std::string& family) {
   // calibrate-blurred-read on data/agnostic/val_0000000 (290 images; docs/model.md): the most
-  // positives read with no negative accepted, at this and the next smaller min_log_ratio.
+  // positives read with no negative accepted, at this and the next smaller min_log_ratio; then
+  // the yolov8 detector on the same split: tagStandard41h12's 0.6 gave false detections there
+  // (precision 0.949), its min_explained raised to the grid's next at which none remain (0.8).
   CodeReader check(family, 0);  // throws for a family the reader cannot read
   (void)check;
   if (family == "tag36h11") return BlurredLimits{120, 0.8};
   if (family == "tag25h9") return BlurredLimits{15, 0.85};
-  if (family == "tagStandard41h12") return BlurredLimits{80, 0.6};
+  if (family == "tagStandard41h12") return BlurredLimits{80, 0.8};
   if (family == "tag16h5") return BlurredLimits{15, 0.8};
   return std::nullopt;
 }

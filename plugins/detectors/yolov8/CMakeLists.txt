@@ -63,20 +63,17 @@ if(YOLOTAG_BUILD_TESTS)
   endif()
 endif()
 
-# bench_template_fit: what one template fit of a blurred marker costs (docs/model.md).
+# Google Benchmark programs (docs/model.md): bench_template_fit, what one template fit of a
+# blurred marker costs; bench_blurred_read, what the blurred read costs, by step. Both render
+# their markers with the tests' helpers.
 if(YOLOTAG_BUILD_TESTS)
   find_package(benchmark REQUIRED)
-  add_executable(bench_template_fit tools/bench_template_fit.cpp)
-  target_include_directories(bench_template_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(bench_template_fit PRIVATE yolotag_yolov8_core benchmark::benchmark)
-  yolotag_target_defaults(bench_template_fit)
-  yolotag_not_in_sanitizer_trees(bench_template_fit)
-  set_target_properties(bench_template_fit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-  # bench_blurred_read: what the blurred read costs, by step (docs/model.md).
-  add_executable(bench_blurred_read tools/bench_blurred_read.cpp)
-  target_include_directories(bench_blurred_read PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(bench_blurred_read PRIVATE yolotag_yolov8_core benchmark::benchmark)
-  yolotag_target_defaults(bench_blurred_read)
-  yolotag_not_in_sanitizer_trees(bench_blurred_read)
-  set_target_properties(bench_blurred_read PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  foreach(bench bench_template_fit bench_blurred_read)
+    add_executable(${bench} tools/${bench}.cpp)
+    target_include_directories(${bench} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    target_link_libraries(${bench} PRIVATE yolotag_yolov8_core benchmark::benchmark)
+    yolotag_target_defaults(${bench})
+    yolotag_not_in_sanitizer_trees(${bench})
+    set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  endforeach()
 endif()

@@ -133,6 +133,17 @@ TEST(BlurredRead, RefusesTexturesAndQuadsOffTheImage) {
     EXPECT_FALSE(r.ok);
     EXPECT_EQ(r.refusal, ya::BlurredRefusal::kNoFit);
     EXPECT_EQ(r.id, -1);
+    // Quads a network should never give, but a hostile model might: a self-crossing one, one
+    // collapsed to a line, one with a corner at infinity. Refused, without a crash.
+    const std::array<cv::Point2d, 4> crossing = {cv::Point2d(60, 60), cv::Point2d(140, 60), cv::Point2d(100, 60.5),
+                                                 cv::Point2d(60, 100)};
+    const std::array<cv::Point2d, 4> line = {cv::Point2d(60, 60), cv::Point2d(100, 60), cv::Point2d(140, 60),
+                                             cv::Point2d(180, 60)};
+    const std::array<cv::Point2d, 4> infinite = {cv::Point2d(60, 60), cv::Point2d(1e300, 60), cv::Point2d(140, 100),
+                                                 cv::Point2d(60, 100)};
+    for (const auto& q : {crossing, line, infinite}) EXPECT_FALSE(reader.read(noise, q, limits(f)).ok) << f;
+    EXPECT_EQ(reader.fit(noise, line).id, -1) << f;
+    EXPECT_EQ(reader.fit(noise, infinite).id, -1) << f;
   }
 }
 

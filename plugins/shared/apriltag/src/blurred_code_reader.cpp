@@ -18,6 +18,7 @@ namespace {
 constexpr double kSigmasPx[] = {0.6, 1.4, 2.8};
 constexpr int kSuper = 4;         // sub-pixel samples per axis for each pixel's cover of the cells
 constexpr int kMinPixels = 30;
+constexpr double kMaxWorkingPixels = 256.0 * 256.0;
 constexpr int kFixed = 0, kBeyond = 1, kFirstBit = 2;  // model channels
 
 cv::Point2d apply(const cv::Matx33d& H, double x, double y) {
@@ -148,18 +149,19 @@ BlurredReading BlurredCodeReader::fit_blurs(const cv::Mat& grey, const std::arra
   if (sigma_px > 0) sigmas = {std::max(sigma_px * s, 0.3)};
   if (sigma_px == 0) sigmas = {kSigmasPx[1]};
   const double pad = (3 * *std::max_element(sigmas.begin(), sigmas.end()) + 3) / s;
-  // A quad far larger than its corners' square (a near-degenerate homography) is no marker.
-  if ((x1 - x0) * (y1 - y0) > 16.0 * side * side * n * n) return out;
+  // A marker 32 px across needs ~64 x 64 working pixels; far more means a quad whose homography
+  // throws the tag image's corners wide (a near-degenerate one): no marker, and no memory spent.
+  if ((x1 - x0 + 2 * pad) * s * (y1 - y0 + 2 * pad) * s > kMaxWorkingPixels) return out;
   const cv::Rect R(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad)),
                    static_cast<int>(std::ceil(x1 - x0 + 2 * pad)) + 1, static_cast<int>(std::ceil(y1 - y0 + 2 * pad)) + 1);
+  const int W = std::max(1, static_cast<int>(std::lround(R.width * s)));
+  const int Hh = std::max(1, static_cast<int>(std::lround(R.height * s)));
   const cv::Rect I = R & cv::Rect(0, 0, grey.cols, grey.rows);
   if (I.empty()) return out;
   cv::Mat crop, inside = cv::Mat::zeros(R.size(), CV_32F);
   cv::copyMakeBorder(grey(I), crop, I.y - R.y, R.br().y - I.br().y, I.x - R.x, R.br().x - I.br().x, cv::BORDER_REPLICATE);
   inside(cv::Rect(I.x - R.x, I.y - R.y, I.width, I.height)).setTo(1.f);
   crop.convertTo(crop, CV_32F);
-  const int W = std::max(1, static_cast<int>(std::lround(R.width * s)));
-  const int Hh = std::max(1, static_cast<int>(std::lround(R.height * s)));
   cv::Mat obs = crop, valid = inside;
   if (W != R.width || Hh != R.height) {
     cv::resize(crop, obs, cv::Size(W, Hh), 0, 0, cv::INTER_AREA);

@@ -265,6 +265,29 @@ TEST(Yolov8Agnostic, ReadsMoreBlurredMarkersAgainstTheMapsIdsAndNoOtherIdAsOneOf
   EXPECT_GT(n_map, n_without);
 }
 
+TEST(Yolov8Agnostic, ReadsMarkersBlurredPastTheSoftReadWithTheBlurredRead) {
+  // The map test's frames, without a map: with blurred_read the code is read by likelihood over
+  // the whole code book where no sampling read holds, so more of the eight ids (300-307, none of
+  // them the lab's) come out, each with its right id and corners within 2 px, and every marker the
+  // default reads is read too. Measured: 8, 8, 8, 8 of 8 against 4, 4, 0, 0.
+  PluginHarness& plain = harness();
+  PluginHarness blurred("plugin: yolov8\nmodel: " + kModel + "\nblurred_read: true" + kOperatingPoint,
+                        PluginKind::kDetector);
+  int n_blurred = 0, n_plain = 0, wrong = 0;
+  for (const auto& [size, sigma] :
+       std::vector<std::pair<double, double>>{{0.08, 2.0}, {0.10, 2.5}, {0.10, 3.0}, {0.12, 3.5}}) {
+    const LandmarkMap m = grid(300, 4, 2, size, 0.3, 15, 45.0);
+    const Result rb = run(blurred, m, view(1.4, 0, 0), "tag36h11", sigma);
+    const Result rp = run(plain, m, view(1.4, 0, 0), "tag36h11", sigma);
+    std::printf("markers %.2f m, defocus sigma %.1f px: blurred read %d, default %d of %d; worst corner %.2f px\n", size,
+                sigma, rb.right, rp.right, rb.markers, rb.worst_corner_px);
+    for (int id : rp.right_ids) EXPECT_TRUE(rb.right_ids.count(id)) << "id " << id << " read only without the blurred read";
+    n_blurred += rb.right, n_plain += rp.right, wrong += rb.wrong + rp.wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(n_blurred, n_plain + 16);
+}
+
 TEST(Yolov8Agnostic, CandidatesExaminedInParallelGiveTheSerialDetections) {
   // The network's candidates are decoded, refined and read on the plugin's threads at once
   // (each with its own libapriltag decoder): the detections must be those of one thread, in

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""How many markers of the frozen generalisation set (bench/generalisation) any detector of this
+"""How many markers of the frozen generalisation set (bench/generalisation) a sampling read of this
 project could report with the right id: a marker counts as readable when libapriltag 3.3
 (decimate 1, all four families, 2 corrected bits) finds it with its family and id (box IoU >= 0.5),
 or when code_decode.py reads its id through its *true* corners (perfect corners, 2 bit errors; or,
 the second figure, by soft decision within the family's limits, CodeReader::default_soft_limits).
-A detector whose ids come from decoding (libapriltag in the region, or the code through its own
-corners) cannot beat this fraction; the rest is too small, blurred, occluded or washed out to read.
+A detector whose ids come from sampling the cells (libapriltag in the region, or the code sampled
+through its own corners) cannot beat this fraction; the rest is too small, blurred, occluded or
+washed out to read that way. The likelihood read over the whole code book (blurred_read.py,
+BlurredCodeReader) reads more of the blurred ones.
 By marker side (square root of the quad's area, px).
 
     /usr/bin/python3 readable_ceiling.py

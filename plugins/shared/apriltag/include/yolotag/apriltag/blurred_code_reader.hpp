@@ -9,8 +9,8 @@
 // all of them costs one quadratic form each. The nearest code is accepted when it explains the
 // pixels well and the next nearest (code, rotation) explains them clearly worse (a likelihood
 // ratio). The blur is one of three isotropic widths (the best per code): on the generalisation
-// set's blurred markers, through their true corners, 22 elliptic ones read 0.888 against these
-// three's 0.879 (train/gen/blurred_read.py).
+// set's blurred markers, through their true corners, 22 blurs (6 isotropic, 16 elongated like
+// motion streaks) read 0.888 against these three's 0.879 (train/gen/blurred_read.py).
 //
 // Two checks guard an accepted read, against what else the pixels could be: the quad shifted by
 // one cell along either edge (corners a cell off read a code too, from the marker's own cells)

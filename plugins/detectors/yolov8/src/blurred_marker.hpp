@@ -26,8 +26,20 @@ struct BlurredMarker {
 // A first read explaining less than this of the pixels' variance is no marker worth a fit.
 constexpr double kBlurredFirstMinExplained = 0.3;
 
+// The chain without the acceptance: the first guess, the fit, and the second read's nearest code
+// and statistics through the fitted corners (`corners` of the result: those fitted, in the first
+// guess's order). nullopt when the first read explains too little or the fit fails. For the
+// calibration of the limits (calibrate-blurred-read), which must see what the detector reads.
+struct BlurredFit {
+  apriltag::BlurredReading reading;
+  std::array<cv::Point2d, 4> corners{};
+  double sigma_cells = 0.0;
+};
+std::optional<BlurredFit> fit_blurred_marker(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
+                                             const apriltag::BlurredCodeReader& reader);
+
 // `corners` as CodeReader::read takes them. nullopt when the first read explains too little, the
-// fit fails, or the second read is refused or finds another code.
+// fit fails, or the second read is refused (limits, then the rival families' check).
 std::optional<BlurredMarker> read_blurred_marker(const cv::Mat& grey, const std::array<cv::Point2d, 4>& corners,
                                                  const apriltag::BlurredCodeReader& reader,
                                                  const apriltag::BlurredLimits& limits);

@@ -32,7 +32,6 @@
 
 #include "blurred_marker.hpp"
 #include "image_set_markers.hpp"
-#include "template_fit.hpp"
 #include "tool_main.hpp"
 #include "yolotag/apriltag/blurred_code_reader.hpp"
 #include "yolotag/apriltag/code_reader.hpp"
@@ -122,19 +121,10 @@ int run(int argc, char** argv) {
                     const cv::Mat& grey, const Quad& q, const Quad* truth) {
     const auto t0 = std::chrono::steady_clock::now();
     const BlurredCodeReader& reader = *readers.at(family);
-    // As read_blurred_marker, the limits left to the grid below.
+    // The detector's chain (fit_blurred_marker), the limits left to the grid below.
     BlurredReading r;
     Quad fitted = q;
-    const BlurredReading first = reader.guess(grey, q);
-    if (first.id >= 0 && first.explained >= yolotag::yolov8::kBlurredFirstMinExplained) {
-      const yolotag::yolov8::TemplateFit tf = yolotag::yolov8::fit_tag_template(
-          grey, yolotag::apriltag::CodeReader::tag_corners(q, first.rotation),
-          yolotag::apriltag::family_tag_image(family, first.id));
-      if (tf.ok) {
-        fitted = tf.corners;
-        r = reader.fit(grey, fitted);
-      }
-    }
+    if (const auto f = yolotag::yolov8::fit_blurred_marker(grey, q, reader)) r = f->reading, fitted = f->corners;
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++count;
     // The guards only where the loosest limit of the grid would accept.
